@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+project(hfc VERSION 0.1.0 DESCRIPTION "Hierarchical formation control of a UAV swarm over DDS" LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HFC_BUILD_TESTS "Build the test suite" ON)
+option(HFC_BUILD_DDS "Build the DDS processes (needs Fast DDS 2.9)" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Build options for our own code: C++20 and warnings as errors.
+# Generated IDL code links only hfc_cxx_standard, so its warnings never fail the build.
+add_library(hfc_cxx_standard INTERFACE)
+target_compile_features(hfc_cxx_standard INTERFACE cxx_std_20)
+
+add_library(hfc_warnings INTERFACE)
+target_compile_options(hfc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
+target_link_libraries(hfc_warnings INTERFACE hfc_cxx_standard)
+
+# Data flow: config -> plant -> agents -> plant, with the monitor observing.
+add_subdirectory(common)
+add_subdirectory(plant)
+add_subdirectory(agents)
+add_subdirectory(monitor)
+add_subdirectory(sim)
+add_subdirectory(bench)
+if(HFC_BUILD_DDS)
+  add_subdirectory(idl)
+endif()
+
+if(HFC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,10 @@
+# The control laws of one UAV (pure): Eqs (10)-(43) and Algorithm 1.
+add_library(hfc_agents_core
+  attitude_controller.cpp
+  guidance_law.cpp
+  neural_observer.cpp
+  position_controller.cpp
+  smoothed_differentiator.cpp
+  uav_controller.cpp
+  virtual_agent.cpp)
+target_link_libraries(hfc_agents_core PUBLIC hfc_common PRIVATE hfc_warnings)

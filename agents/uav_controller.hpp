@@ -1,0 +1,131 @@
+#pragma once
+// Hierarchical formation controller of one UAV (Fei, Sun & Shi, Fig. 1 and Theorem 5): it composes
+//   the virtual agent (Eqs 10-18), the neural sliding-mode observer (Eqs 19-23), the position loop
+//   (Eqs 25-29 / 41), the guidance law (Eq 31), the attitude-reference differentiators (Eqs 32-33 for
+//   TOC, Algorithm 1 / Eq 39 for TSC), the introduction function (Eq 40, TSC only), the attitude loop
+//   (Eqs 34-37 / 42) and the motor split (Eqs 2, 43).
+//
+// One instance per UAV, no globals, no clock: time is the control step k (t = k t_step).
+//
+// Step protocol (the same in the in-process and the DDS runner):
+//   1. virtual_error() is this UAV's (delta_bar_x, delta_bar_v) for step k; publish it to out-neighbours.
+//   2. step(k, measured state at t_k, in-neighbours' errors for step k) returns the motor forces for
+//      [t_k, t_{k+1}) and advances the virtual agent and the observer to step k + 1.
+//
+// Variants:
+//   TOC: backward differences (Eqs 32-33) saturated at 0.2 / 0.1 and f_bar = 1 (Eqs 29, 37).
+//   TSC: Algorithm 1 with t_diff = window t_step, same limits, and f_bar of Eq (40) (Eqs 41, 42).
+//
+// A restarted agent (start_step > 0) re-initialises from the measured state: x_bar = x_p, v_bar = v_p,
+// x_hat = x, v_hat = v, W_hat = 0; its differentiator delays and f_bar(t) count from start_step.
+#include <cstdint>
+#include <span>
+
+#include "agents/attitude_controller.hpp"
+#include "agents/guidance_law.hpp"
+#include "agents/introduction_function.hpp"
+#include "agents/neural_observer.hpp"
+#include "agents/position_controller.hpp"
+#include "agents/smoothed_differentiator.hpp"
+#include "agents/virtual_agent.hpp"
+#include "common/airframe_params.hpp"
+#include "common/formation_reference.hpp"
+#include "common/uav_state.hpp"
+
+namespace hfc::agents {
+
+enum class Variant { kTsc, kToc };
+
+class UavController {
+ public:
+  struct DifferentiatorParams {
+    std::int64_t tsc_window_steps = 10;  ///< t_diff / t_step for TSC (Algorithm 1), >= 1
+    double zeta1_max = 0.2;              ///< zeta_M^1 [rad/s], > 0
+    double zeta2_max = 0.1;              ///< zeta_M^2 [rad/s^2], > 0
+    SmoothedDifferentiator::Mode tsc_mode = SmoothedDifferentiator::Mode::kIntent;
+  };
+
+  struct Params {
+    int uav_id = 1;  ///< 1-based
+    double t_step = 1e-3;  ///< control period [s], > 0
+    Variant variant = Variant::kTsc;
+    double pinning = 1.0;  ///< b_i >= 0
+    AirframeParams airframe;  ///< this UAV's own model (known input gains)
+    FormationReference::Params reference;
+    VirtualAgent::Params virtual_agent;
+    NeuralObserver::Params observer;
+    PositionController::Params position;
+    AttitudeController::Params attitude;
+    GuidanceLaw::Params guidance;
+    DifferentiatorParams differentiator;
+    IntroductionFunction introduction;
+  };
+
+  struct Diagnostics {
+    Vec3 reference = Vec3::Zero();     ///< x^d_{i,p}(t_k) [m]
+    VirtualError virtual_error;        ///< Eq (13) at t_k
+    Vec3 x_bar = Vec3::Zero();         ///< virtual agent position [m]
+    Vec3 s_bar = Vec3::Zero();         ///< Eq (15)
+    Vec3 u_bar = Vec3::Zero();         ///< Eq (18), as applied [m/s^2]
+    Vec6 w_hat = Vec6::Zero();         ///< Eq (22)
+    Vec6 x_tilde = Vec6::Zero();       ///< x - x_hat
+    Vec6 s_tilde = Vec6::Zero();       ///< Eq (21)
+    Vec3 delta_x_p = Vec3::Zero();     ///< Eq (25)
+    Vec3 s_p = Vec3::Zero();           ///< Eq (28)
+    Vec3 u_p = Vec3::Zero();           ///< Eq (41) [m/s^2]
+    Vec3 attitude_ref = Vec3::Zero();  ///< [phi^d, theta^d, psi^d] (Eq 31) [rad]
+    Vec3 zeta1 = Vec3::Zero();         ///< [rad/s]
+    Vec3 zeta2 = Vec3::Zero();         ///< [rad/s^2]
+    Vec3 delta_x_a = Vec3::Zero();     ///< Eq (34)
+    Vec3 s_a_hat = Vec3::Zero();       ///< Eq (36)
+    double intro = 1.0;                ///< f_bar(t)
+    bool virtual_saturated = false;    ///< Eq (18) active
+    bool zeta1_saturated = false;
+    bool zeta2_saturated = false;
+    bool guidance_floored = false;     ///< a GuidanceLaw floor was active
+  };
+
+  /// Why a step produced no command.
+  enum class Fault { kNone, kOutOfOrderStep, kNonFiniteMeasurement, kNonFiniteNeighbour, kNonFiniteOutput };
+
+  struct Output {
+    bool valid = false;  ///< false: hold the last command or cut thrust; the controller did not advance
+    Fault fault = Fault::kNone;
+    Vec4 motor_forces = Vec4::Zero();  ///< u_{i,1..4} [N]
+    double thrust = 0.0;               ///< T [N]
+    Vec3 tau = Vec3::Zero();           ///< [N]
+    Diagnostics diag;
+  };
+
+  /// initial: the measured state at start_step (paper: k = 0 with everything but the position zero).
+  UavController(const Params& params, const UavState& initial, std::int64_t start_step = 0);
+
+  const Params& params() const { return p_; }
+  std::int64_t next_step() const { return next_step_; }
+
+  /// This UAV's virtual error for step next_step().
+  VirtualError virtual_error() const { return virtual_agent_.error(reference_.at(time(next_step_))); }
+
+  /// Runs step k (must equal next_step()).  Never throws; an invalid input leaves the state untouched.
+  Output step(std::int64_t k, const UavState& measured, std::span<const NeighbourError> neighbours);
+
+ private:
+  double time(std::int64_t k) const { return static_cast<double>(k) * p_.t_step; }
+
+  Params p_;
+  FormationReference reference_;
+  std::int64_t start_step_;
+  std::int64_t next_step_;
+  VirtualAgent virtual_agent_;
+  NeuralObserver observer_;
+  PositionController position_;
+  AttitudeController attitude_;
+  SmoothedDifferentiator zeta1_;
+  SmoothedDifferentiator zeta2_;
+  Vec3 g_a_;
+};
+
+/// The differentiator settings the variant calls for: Eq (39) for TSC, Eqs (32)-(33) for TOC.
+SmoothedDifferentiator::Params zeta_params(const UavController::Params& p, int order);
+
+}  // namespace hfc::agents

@@ -1,0 +1,70 @@
+// hfc_bench_sim: speed of the in-process closed loop (no DDS), the baseline the DDS runs are
+// compared with.  Prints simulated seconds per wall second and UAV-steps per second, best of
+// --repeat runs, with and without recording.  A benchmark, not a test: it asserts nothing.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common/scenario_loader.hpp"
+#include "monitor/run_recorder.hpp"
+#include "sim/swarm_simulation.hpp"
+
+namespace {
+
+double run(const hfc::Scenario& s, std::int64_t steps, hfc::monitor::RunRecorder* recorder) {
+  hfc::sim::SwarmSimulation sim(s);
+  std::vector<hfc::monitor::UavRecord> records(static_cast<size_t>(s.size()));
+  std::string failure;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (std::int64_t k = 0; k < steps; ++k) {
+    if (!sim.step(records, failure)) {
+      std::fprintf(stderr, "diverged: %s\n", failure.c_str());
+      break;
+    }
+    if (recorder) recorder->record(k, static_cast<double>(k) * s.t_step, records);
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hfc_bench_sim: in-process closed-loop speed"};
+  std::string config = "config/paper.yaml";
+  double duration = 20.0;
+  int repeat = 3;
+  app.add_option("--config", config)->capture_default_str();
+  app.add_option("--duration", duration, "simulated seconds per run")->capture_default_str();
+  app.add_option("--repeat", repeat, "runs; the best is reported")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    hfc::ScenarioOverrides o;
+    o.duration = duration;
+    const hfc::Scenario s = hfc::load_scenario(config, o);
+    const std::int64_t steps = s.total_steps();
+    double best_core = 1e300, best_rec = 1e300;
+    const auto dir = std::filesystem::temp_directory_path() / "hfc_bench_sim";
+    for (int r = 0; r < repeat; ++r) {
+      best_core = std::min(best_core, run(s, steps, nullptr));
+      hfc::monitor::RunRecorder rec(dir, {s.name, config, "tsc", "bench", s.t_step, s.duration, s.size()},
+                                    {s.t_step, steps, s.bound_window, 4.0}, s.record_every_steps);
+      best_rec = std::min(best_rec, run(s, steps, &rec));
+    }
+    std::filesystem::remove_all(dir);
+    const double sim_s = static_cast<double>(steps) * s.t_step;
+    const double uav_steps = static_cast<double>(steps) * s.size();
+    std::printf("in-process, %d UAVs, t_step %.4g s, %lld steps, best of %d\n", s.size(), s.t_step,
+                static_cast<long long>(steps), repeat);
+    std::printf("  control loop only : %8.1f x real time  %10.0f steps/s  %11.0f UAV-steps/s  %6.3f us/UAV-step\n",
+                sim_s / best_core, steps / best_core, uav_steps / best_core, 1e6 * best_core / uav_steps);
+    std::printf("  with recording    : %8.1f x real time  %10.0f steps/s  %11.0f UAV-steps/s  %6.3f us/UAV-step\n",
+                sim_s / best_rec, steps / best_rec, uav_steps / best_rec, 1e6 * best_rec / uav_steps);
+  } catch (const hfc::ConfigError& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

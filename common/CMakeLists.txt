@@ -1,0 +1,12 @@
+# Pure math shared by every process: no DDS, no I/O.
+add_library(hfc_common formation_graph.cpp)
+target_include_directories(hfc_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfc_common PUBLIC Eigen3::Eigen hfc_cxx_standard PRIVATE hfc_warnings)
+
+# A validated scenario (pure data).
+add_library(hfc_scenario scenario.cpp)
+target_link_libraries(hfc_scenario PUBLIC hfc_common hfc_agents_core hfc_airframe PRIVATE hfc_warnings)
+
+# Loading scenarios from YAML, strictly.
+add_library(hfc_config scenario_loader.cpp yaml_reader.cpp)
+target_link_libraries(hfc_config PUBLIC hfc_scenario yaml-cpp PRIVATE hfc_warnings)

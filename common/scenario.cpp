@@ -1,0 +1,35 @@
+#include "common/scenario.hpp"
+
+#include <cmath>
+
+namespace hfc {
+
+std::int64_t Scenario::total_steps() const { return static_cast<std::int64_t>(std::llround(duration / t_step)); }
+
+agents::UavController::Params Scenario::controller_params(int index) const {
+  const UavConfig& u = uavs.at(static_cast<size_t>(index));
+  agents::UavController::Params p;
+  p.uav_id = u.id;
+  p.t_step = t_step;
+  p.variant = variant;
+  p.pinning = graph->pinning()(index);
+  p.airframe = u.airframe;
+  p.reference = reference;
+  p.virtual_agent = virtual_agent;
+  p.observer = observer;
+  p.position = position;
+  p.attitude = attitude;
+  p.guidance = guidance;
+  p.differentiator = differentiator;
+  p.differentiator.tsc_window_steps = static_cast<std::int64_t>(std::llround(t_diff / t_step));
+  p.introduction = introduction;
+  return p;
+}
+
+UavState Scenario::initial_state(int index) const {
+  UavState s;
+  s.x.head<3>() = uavs.at(static_cast<size_t>(index)).initial_position;
+  return s;
+}
+
+}  // namespace hfc

@@ -1,0 +1,60 @@
+#pragma once
+// A complete scenario: the swarm, the graph, the reference, the disturbances and every gain.
+// config/paper.yaml is the Section 4 scenario of Fei, Sun & Shi.  load_scenario() (scenario_loader.hpp)
+// builds and validates it; everything downstream takes it as already valid.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/uav_controller.hpp"
+#include "common/airframe_params.hpp"
+#include "common/formation_graph.hpp"
+#include "common/formation_reference.hpp"
+#include "plant/disturbance.hpp"
+
+namespace hfc {
+
+struct UavConfig {
+  int id = 1;                              ///< 1-based, = position in the list
+  AirframeParams airframe;
+  Vec3 initial_position = Vec3::Zero();    ///< [m]; every other initial state is zero
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  ///< file it was loaded from, for messages
+
+  // simulation
+  double t_step = 1e-3;            ///< control period [s]
+  double duration = 120.0;         ///< [s]
+  agents::Variant variant = agents::Variant::kTsc;
+  int plant_substeps = 1;          ///< RK4 sub-steps per control step
+  std::int64_t record_every_steps = 10;  ///< timeseries.csv decimation
+  double bound_window = 20.0;      ///< summary.json bounds: max over the last bound_window [s]
+
+  double gravity = 9.81;
+  std::optional<FormationGraph> graph;
+  FormationReference::Params reference;
+  plant::Disturbance::Params disturbance;
+  std::vector<UavConfig> uavs;
+
+  agents::VirtualAgent::Params virtual_agent;
+  agents::NeuralObserver::Params observer;
+  agents::PositionController::Params position;
+  agents::AttitudeController::Params attitude;
+  agents::GuidanceLaw::Params guidance;
+  double t_diff = 0.01;  ///< Algorithm 1 window [s], a multiple of t_step
+  agents::UavController::DifferentiatorParams differentiator;
+  agents::IntroductionFunction introduction;
+
+  int size() const { return static_cast<int>(uavs.size()); }
+  std::int64_t total_steps() const;
+
+  /// The controller parameters of UAV `index` (0-based).
+  agents::UavController::Params controller_params(int index) const;
+  /// The initial measured state of UAV `index` (0-based): position set, all else zero.
+  UavState initial_state(int index) const;
+};
+
+}  // namespace hfc

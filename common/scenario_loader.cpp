@@ -1,0 +1,237 @@
+#include "common/scenario_loader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "common/yaml_reader.hpp"
+
+namespace hfc {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+bool is_multiple(double value, double step) {
+  const double r = value / step;
+  return std::abs(r - std::round(r)) < 1e-6 && std::round(r) >= 1.0;
+}
+
+void read_simulation(YamlMap m, Scenario& s, double& record_every) {
+  m.read("t_step", s.t_step, true, positive());
+  m.read("duration", s.duration, true, positive());
+  m.read_enum("variant", s.variant, {{"tsc", agents::Variant::kTsc}, {"toc", agents::Variant::kToc}});
+  m.read("plant_substeps", s.plant_substeps, false, int_at_least(1));
+  m.read("record_every", record_every, false, positive());
+  m.read("bound_window", s.bound_window, false, positive());
+  m.finish();
+}
+
+void read_airframe(YamlMap& m, AirframeParams& a) {
+  m.read("mass", a.mass, true, positive());
+  m.read("arm_length", a.arm_length, true, positive());
+  m.read<3>("inertia", a.inertia, true, positive());
+  m.read("drag", a.drag, true, non_negative());
+  m.read("yaw_coefficient", a.yaw_coefficient, true, positive());
+}
+
+void read_virtual_agent(YamlMap m, agents::VirtualAgent::Params& p) {
+  m.read("u_max", p.u_max, true, positive());
+  m.read("tau_e", p.tau_e, true, positive());
+  m.read("psi_e", p.psi_e, true, positive());
+  m.read("c", p.c, true, positive());
+  m.read("lambda", p.lambda, true, positive());
+  m.read("k", p.k, true, positive());
+  m.read("tau_u", p.tau_u, true, positive());
+  m.read("psi_u", p.psi_u, true, positive());
+  m.finish();
+}
+
+void read_observer(YamlMap m, agents::NeuralObserver::Params& p) {
+  using O = agents::NeuralObserver;
+  m.read("lambda", p.lambda, true, positive());
+  m.read("c", p.c, true, positive());
+  m.read("k", p.k, true, positive());
+  m.read("eta1", p.eta1, true, positive());
+  m.read("eta2", p.eta2, true, non_negative());
+  m.read_enum("discretisation", p.discretisation,
+              {{"forward_euler", O::Discretisation::kForwardEuler},
+               {"held_rk4", O::Discretisation::kHeldRk4},
+               {"extrapolated_rk4", O::Discretisation::kExtrapolatedRk4},
+               {"semi_implicit", O::Discretisation::kSemiImplicit},
+               {"predicted_rk4", O::Discretisation::kPredictedRk4}});
+  m.read_enum("activation", p.activation,
+              {{"identity", O::Activation::kIdentity}, {"norm_capped", O::Activation::kNormCapped}});
+  m.read("phi_max", p.phi_max, false, positive());
+  m.finish();
+}
+
+template <typename P>
+void read_loop(YamlMap m, P& p) {
+  m.read("lambda", p.lambda, true, positive());
+  m.read("c", p.c, true, positive());
+  m.read("k", p.k, true, positive());
+  m.finish();
+}
+
+}  // namespace
+
+std::optional<agents::Variant> parse_variant(const std::string& name) {
+  if (name == "tsc") return agents::Variant::kTsc;
+  if (name == "toc") return agents::Variant::kToc;
+  return std::nullopt;
+}
+
+const char* variant_name(agents::Variant v) { return v == agents::Variant::kTsc ? "tsc" : "toc"; }
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source, const ScenarioOverrides& overrides) {
+  ConfigProblems problems(source);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    problems.add("(yaml)", std::string("not valid YAML: ") + e.msg, e.mark.line);
+    throw ConfigError(problems.messages());
+  }
+  if (!root || root.IsNull()) {
+    problems.add("(top level)", "file is empty");
+    throw ConfigError(problems.messages());
+  }
+
+  Scenario s;
+  s.source = source;
+  YamlMap top(root, "", problems);
+  int schema = 1;
+  top.read("schema", schema, true);
+  if (top.has("schema") && schema != 1) top.report("schema", "unsupported schema " + std::to_string(schema) + ", expected 1");
+  top.read("name", s.name, true);
+  std::string description;
+  top.read("description", description);
+  double record_every = 0.01;
+  read_simulation(top.map("simulation", true), s, record_every);
+  top.read("gravity", s.gravity, false, positive());
+
+  // UAVs (Table 2).
+  const auto uav_maps = top.list("uavs", true);
+  for (size_t i = 0; i < uav_maps.size(); ++i) {
+    YamlMap m = uav_maps[i];
+    UavConfig u;
+    m.read("id", u.id, true);
+    if (m.has("id") && u.id != static_cast<int>(i) + 1)
+      m.report("id", "UAV ids must be 1, 2, ... in list order; expected " + std::to_string(i + 1) + ", got " +
+                         std::to_string(u.id));
+    read_airframe(m, u.airframe);
+    m.read<3>("initial_position", u.initial_position, true);
+    m.finish();
+    s.uavs.push_back(u);
+  }
+  if (top.has("uavs") && s.uavs.size() < 2) top.report("uavs", "needs at least 2 UAVs, got " + std::to_string(s.uavs.size()));
+  const int n = static_cast<int>(s.uavs.size());
+
+  // Graph (Section 2.2): a_ij = 1 iff UAV i receives from UAV j.
+  {
+    YamlMap g = top.map("graph", true);
+    Eigen::MatrixXd adjacency;
+    Eigen::VectorXd pinning;
+    const bool a_ok = g.read_matrix("adjacency", adjacency, n, n, true);
+    const bool b_ok = g.read_vector("pinning", pinning, n, true, non_negative());
+    g.finish();
+    if (a_ok && b_ok && n >= 2) {
+      try {
+        s.graph.emplace(adjacency, pinning);
+      } catch (const std::invalid_argument& e) {
+        problems.add("graph", e.what());
+      }
+    }
+  }
+
+  // Reference, Eq (46).
+  {
+    YamlMap r = top.map("reference", true);
+    r.read("radius", s.reference.radius, true, non_negative());
+    r.read("omega", s.reference.omega, true);
+    double phase_deg = 60.0;
+    r.read("phase_step_deg", phase_deg, true);
+    s.reference.phase_step = phase_deg * kDegToRad;
+    r.read("z0", s.reference.z0, true);
+    r.read("climb_rate", s.reference.climb_rate, true);
+    r.read("yaw", s.reference.yaw, false, in_range(-M_PI, M_PI));
+    r.finish();
+  }
+
+  // Disturbances of Section 4.
+  {
+    YamlMap d = top.map("disturbance", true);
+    d.read<6>("amplitude", s.disturbance.amplitude, true, non_negative());
+    d.read<6>("omega", s.disturbance.omega, true);
+    Vec6 phase_deg = s.disturbance.phase_step / kDegToRad;
+    d.read<6>("phase_step_deg", phase_deg, true);
+    s.disturbance.phase_step = phase_deg * kDegToRad;
+    d.finish();
+  }
+
+  read_virtual_agent(top.map("virtual_agent", true), s.virtual_agent);
+  read_observer(top.map("observer", true), s.observer);
+  read_loop(top.map("position_loop", true), s.position);
+  read_loop(top.map("attitude_loop", true), s.attitude);
+  {
+    YamlMap g = top.map("guidance");
+    g.read("min_vertical_accel", s.guidance.min_vertical_accel, false, positive());
+    g.read("min_tilt_cosine", s.guidance.min_tilt_cosine, false, in_range(1e-3, 1.0));
+    g.finish();
+  }
+  {
+    YamlMap d = top.map("differentiator", true);
+    d.read("t_diff", s.t_diff, true, positive());
+    d.read("zeta1_max", s.differentiator.zeta1_max, true, positive());
+    d.read("zeta2_max", s.differentiator.zeta2_max, true, positive());
+    d.read_enum("algorithm1", s.differentiator.tsc_mode,
+                {{"intent", agents::SmoothedDifferentiator::Mode::kIntent},
+                 {"literal", agents::SmoothedDifferentiator::Mode::kLiteral}});
+    d.finish();
+  }
+  {
+    YamlMap f = top.map("introduction", true);
+    f.read("gamma1", s.introduction.gamma1, true, positive());
+    f.read("gamma2", s.introduction.gamma2, true, positive());
+    f.finish();
+  }
+  top.finish();
+
+  for (UavConfig& u : s.uavs) u.airframe.gravity = s.gravity;
+
+  // Overrides from the command line, validated like the file.
+  if (overrides.variant) s.variant = *overrides.variant;
+  if (overrides.duration) {
+    if (!(*overrides.duration > 0.0)) problems.add("--duration", "must be > 0");
+    s.duration = *overrides.duration;
+  }
+  if (overrides.t_step) {
+    if (!(*overrides.t_step > 0.0)) problems.add("--t-step", "must be > 0");
+    s.t_step = *overrides.t_step;
+  }
+
+  // Cross-field checks.
+  if (s.t_step > 0.0) {
+    if (!is_multiple(s.t_diff, s.t_step))
+      problems.add("differentiator.t_diff", "must be a positive multiple of simulation.t_step (" +
+                                                std::to_string(s.t_step) + " s), got " + std::to_string(s.t_diff));
+    if (!is_multiple(record_every, s.t_step))
+      problems.add("simulation.record_every", "must be a positive multiple of simulation.t_step");
+    if (!is_multiple(s.duration, s.t_step))
+      problems.add("simulation.duration", "must be a positive multiple of simulation.t_step");
+    s.record_every_steps = std::max<std::int64_t>(1, std::llround(record_every / s.t_step));
+  }
+
+  if (!problems.empty()) throw ConfigError(problems.messages());
+  return s;
+}
+
+Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({path + ": cannot open the file"});
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return parse_scenario(buf.str(), path, overrides);
+}
+
+}  // namespace hfc

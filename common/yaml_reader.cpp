@@ -1,0 +1,272 @@
+#include "common/yaml_reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace hfc {
+
+void ConfigProblems::add(const std::string& key, const std::string& message, int line) {
+  std::string m = file_ + ":" + key + ": " + message;
+  if (line >= 0) m += " (line " + std::to_string(line + 1) + ")";
+  messages_.push_back(std::move(m));
+}
+
+namespace {
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+Check<double> positive() {
+  return [](const double& v) -> std::optional<std::string> {
+    if (v > 0.0) return std::nullopt;
+    return "must be > 0, got " + fmt(v);
+  };
+}
+Check<double> non_negative() {
+  return [](const double& v) -> std::optional<std::string> {
+    if (v >= 0.0) return std::nullopt;
+    return "must be >= 0, got " + fmt(v);
+  };
+}
+Check<double> in_range(double lo, double hi) {
+  return [lo, hi](const double& v) -> std::optional<std::string> {
+    if (v >= lo && v <= hi) return std::nullopt;
+    return "must be in [" + fmt(lo) + ", " + fmt(hi) + "], got " + fmt(v);
+  };
+}
+Check<int> int_at_least(int lo) {
+  return [lo](const int& v) -> std::optional<std::string> {
+    if (v >= lo) return std::nullopt;
+    return "must be >= " + std::to_string(lo) + ", got " + std::to_string(v);
+  };
+}
+
+YamlMap::YamlMap(const YAML::Node& node, std::string path, ConfigProblems& problems)
+    : node_(node), path_(std::move(path)), problems_(problems) {
+  if (node_ && !node_.IsNull() && !node_.IsMap()) {
+    problems_.add(path_.empty() ? "(top level)" : path_, "must be a mapping of keys to values",
+                  node_.Mark().line);
+    valid_map_ = false;
+  }
+}
+
+bool YamlMap::has(const std::string& key) const {
+  return valid_map_ && node_ && node_.IsMap() && node_[key] && !node_[key].IsNull();
+}
+
+int YamlMap::line_of(const std::string& key) const {
+  if (!has(key)) return node_ ? node_.Mark().line : -1;
+  return node_[key].Mark().line;
+}
+
+std::optional<double> YamlMap::number(const YAML::Node& n, const std::string& key_for_message) {
+  if (!n.IsScalar()) {
+    problems_.add(key_for_message, "must be a number", n.Mark().line);
+    return std::nullopt;
+  }
+  double v = 0.0;
+  if (!YAML::convert<double>::decode(n, v)) {
+    problems_.add(key_for_message, "must be a number, got '" + n.Scalar() + "'", n.Mark().line);
+    return std::nullopt;
+  }
+  if (!std::isfinite(v)) {
+    problems_.add(key_for_message, "must be finite, got '" + n.Scalar() + "'", n.Mark().line);
+    return std::nullopt;
+  }
+  return v;
+}
+
+void YamlMap::read(const std::string& key, double& out, bool required, const Check<double>& check) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return;
+  }
+  const auto v = number(node_[key], key_path(key));
+  if (!v) return;
+  if (check) {
+    if (auto err = check(*v)) {
+      report(key, *err);
+      return;
+    }
+  }
+  out = *v;
+}
+
+void YamlMap::read(const std::string& key, int& out, bool required, const Check<int>& check) {
+  std::int64_t v = out;
+  const size_t before = problems_.messages().size();
+  read(key, v, required);
+  if (problems_.messages().size() != before || !has(key)) return;
+  if (v < -2147483647LL || v > 2147483647LL) {
+    report(key, "is out of range for an integer");
+    return;
+  }
+  const int iv = static_cast<int>(v);
+  if (check) {
+    if (auto err = check(iv)) {
+      report(key, *err);
+      return;
+    }
+  }
+  out = iv;
+}
+
+void YamlMap::read(const std::string& key, std::int64_t& out, bool required) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return;
+  }
+  const YAML::Node n = node_[key];
+  long long v = 0;
+  if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
+    report(key, "must be an integer, got '" + (n.IsScalar() ? n.Scalar() : std::string("a non-scalar")) + "'");
+    return;
+  }
+  out = v;
+}
+
+void YamlMap::read(const std::string& key, bool& out, bool required) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return;
+  }
+  const YAML::Node n = node_[key];
+  bool v = false;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
+    report(key, "must be true or false");
+    return;
+  }
+  out = v;
+}
+
+void YamlMap::read(const std::string& key, std::string& out, bool required) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return;
+  }
+  const YAML::Node n = node_[key];
+  if (!n.IsScalar()) {
+    report(key, "must be a string");
+    return;
+  }
+  out = n.Scalar();
+}
+
+bool YamlMap::read_vector(const std::string& key, Eigen::VectorXd& out, int size, bool required,
+                          const Check<double>& each) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return false;
+  }
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) {
+    report(key, "must be a list of numbers");
+    return false;
+  }
+  if (size >= 0 && static_cast<int>(n.size()) != size) {
+    report(key, "must have " + std::to_string(size) + " entries, got " + std::to_string(n.size()));
+    return false;
+  }
+  Eigen::VectorXd v(static_cast<Eigen::Index>(n.size()));
+  bool ok = true;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const std::string where = key_path(key) + "[" + std::to_string(i) + "]";
+    const auto x = number(n[i], where);
+    if (!x) {
+      ok = false;
+      continue;
+    }
+    if (each) {
+      if (auto err = each(*x)) {
+        problems_.add(where, *err, n[i].Mark().line);
+        ok = false;
+        continue;
+      }
+    }
+    v(static_cast<Eigen::Index>(i)) = *x;
+  }
+  if (ok) out = v;
+  return ok;
+}
+
+bool YamlMap::read_matrix(const std::string& key, Eigen::MatrixXd& out, int rows, int cols, bool required) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return false;
+  }
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) {
+    report(key, "must be a list of rows");
+    return false;
+  }
+  if (rows >= 0 && static_cast<int>(n.size()) != rows) {
+    report(key, "must have " + std::to_string(rows) + " rows, got " + std::to_string(n.size()));
+    return false;
+  }
+  const int r = static_cast<int>(n.size());
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(r, cols < 0 ? r : cols);
+  bool ok = true;
+  for (int i = 0; i < r; ++i) {
+    const YAML::Node row = n[static_cast<size_t>(i)];
+    const std::string where = key_path(key) + "[" + std::to_string(i) + "]";
+    if (!row.IsSequence() || static_cast<int>(row.size()) != m.cols()) {
+      problems_.add(where, "must be a list of " + std::to_string(m.cols()) + " numbers", row.Mark().line);
+      ok = false;
+      continue;
+    }
+    for (int j = 0; j < m.cols(); ++j) {
+      const auto x = number(row[static_cast<size_t>(j)], where + "[" + std::to_string(j) + "]");
+      if (!x) {
+        ok = false;
+        continue;
+      }
+      m(i, j) = *x;
+    }
+  }
+  if (ok) out = m;
+  return ok;
+}
+
+YamlMap YamlMap::map(const std::string& key, bool required) {
+  used_.insert(key);
+  if (!has(key)) {
+    if (required) missing(key);
+    return YamlMap(YAML::Node(), key_path(key), problems_);
+  }
+  return YamlMap(node_[key], key_path(key), problems_);
+}
+
+std::vector<YamlMap> YamlMap::list(const std::string& key, bool required) {
+  used_.insert(key);
+  std::vector<YamlMap> out;
+  if (!has(key)) {
+    if (required) missing(key);
+    return out;
+  }
+  const YAML::Node n = node_[key];
+  if (!n.IsSequence()) {
+    report(key, "must be a list");
+    return out;
+  }
+  for (size_t i = 0; i < n.size(); ++i) out.emplace_back(n[i], key_path(key) + "[" + std::to_string(i) + "]", problems_);
+  return out;
+}
+
+void YamlMap::finish() {
+  if (!valid_map_ || !node_ || !node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.as<std::string>();
+    if (!used_.count(k)) problems_.add(key_path(k), "unknown key", kv.first.Mark().line);
+  }
+}
+
+}  // namespace hfc

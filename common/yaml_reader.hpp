@@ -1,0 +1,114 @@
+#pragma once
+// Strict reading of YAML mappings (yaml-cpp stays out of every other header).
+//
+// A YamlMap reads the keys it is asked for, checks type, size and range, and at finish() reports
+// every key it was not asked for as unknown.  Problems are collected, never thrown one by one, each
+// as "file:key.path: message (line N)".
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <yaml-cpp/yaml.h>
+
+namespace hfc {
+
+class ConfigProblems {
+ public:
+  explicit ConfigProblems(std::string file) : file_(std::move(file)) {}
+  void add(const std::string& key, const std::string& message, int line = -1);
+  bool empty() const { return messages_.empty(); }
+  const std::vector<std::string>& messages() const { return messages_; }
+  const std::string& file() const { return file_; }
+
+ private:
+  std::string file_;
+  std::vector<std::string> messages_;
+};
+
+/// A check returns an error message, or nothing when the value is fine.
+template <typename T>
+using Check = std::function<std::optional<std::string>(const T&)>;
+
+Check<double> positive();
+Check<double> non_negative();
+Check<double> in_range(double lo, double hi);  ///< closed interval
+Check<int> int_at_least(int lo);
+
+class YamlMap {
+ public:
+  /// An absent node is an empty map.  A node that is not a map is reported.
+  YamlMap(const YAML::Node& node, std::string path, ConfigProblems& problems);
+
+  bool has(const std::string& key) const;
+  const std::string& path() const { return path_; }
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  int line_of(const std::string& key) const;
+
+  /// Reads key into out when present (out keeps its default when absent, unless required).
+  void read(const std::string& key, double& out, bool required = false, const Check<double>& check = {});
+  void read(const std::string& key, int& out, bool required = false, const Check<int>& check = {});
+  void read(const std::string& key, std::int64_t& out, bool required = false);
+  void read(const std::string& key, bool& out, bool required = false);
+  void read(const std::string& key, std::string& out, bool required = false);
+  /// Fixed-size vector: exactly out.size() numbers.
+  template <int N>
+  void read(const std::string& key, Eigen::Matrix<double, N, 1>& out, bool required = false,
+            const Check<double>& each = {}) {
+    Eigen::VectorXd v = out;
+    if (read_vector(key, v, N, required, each)) out = v;
+  }
+  /// Square or rectangular matrix as a list of rows; rows = -1 accepts any count.
+  bool read_matrix(const std::string& key, Eigen::MatrixXd& out, int rows, int cols, bool required);
+  bool read_vector(const std::string& key, Eigen::VectorXd& out, int size, bool required,
+                   const Check<double>& each = {});
+
+  /// String that must be one of the names in `choices`.
+  template <typename E>
+  void read_enum(const std::string& key, E& out, const std::map<std::string, E>& choices, bool required = false) {
+    std::string s;
+    if (!has(key)) {
+      if (required) missing(key);
+      return;
+    }
+    read(key, s);
+    auto it = choices.find(s);
+    if (it != choices.end()) {
+      out = it->second;
+      return;
+    }
+    std::string names;
+    for (const auto& [name, value] : choices) names += (names.empty() ? "" : ", ") + name;
+    problems_.add(key_path(key), "must be one of " + names + ", got '" + s + "'", line_of(key));
+  }
+
+  /// Nested mapping; absent -> empty map (reported when required).
+  YamlMap map(const std::string& key, bool required = false);
+  /// Sequence of mappings.
+  std::vector<YamlMap> list(const std::string& key, bool required = false);
+
+  /// Keys present in the file that nobody read are unknown.
+  void finish();
+
+  ConfigProblems& problems() { return problems_; }
+  void report(const std::string& key, const std::string& message) {
+    problems_.add(key_path(key), message, line_of(key));
+  }
+
+ private:
+  void missing(const std::string& key) { problems_.add(key_path(key), "is required"); }
+  std::optional<double> number(const YAML::Node& n, const std::string& key_for_message);
+
+  YAML::Node node_;
+  std::string path_;
+  ConfigProblems& problems_;
+  std::set<std::string> used_;
+  bool valid_map_ = true;
+};
+
+}  // namespace hfc

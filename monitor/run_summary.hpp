@@ -1,0 +1,66 @@
+#pragma once
+// Figures of merit of one run, accumulated step by step at the control rate, for summary.json:
+//   bounds           max of each stacked norm over the last bound_window seconds
+//   settle_time_s    time from which the formation error stays below 0.1 m and 0.01 m (null: never)
+//   tv_*             total variation sum_k |u(k+1) - u(k)| of the 3N torques and N thrusts, over
+//                    [0, 4 s] (the paper's Figs 7-8 window) and over the last bound_window
+//   max roll/pitch, motor force range, steps, divergence.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "monitor/formation_metrics.hpp"
+
+namespace hfc::monitor {
+
+class RunSummary {
+ public:
+  struct Params {
+    double t_step = 1e-3;            ///< [s]
+    std::int64_t total_steps = 0;    ///< planned number of control steps
+    double bound_window = 20.0;      ///< [s]
+    double early_window = 4.0;       ///< TV window from t = 0 [s]
+  };
+
+  struct Result {
+    std::int64_t steps = 0;
+    double max_roll_deg = 0.0;
+    double max_pitch_deg = 0.0;
+    std::array<double, StackedNorms::kCount> bounds{};  ///< keyed by StackedNorms::kNames
+    std::optional<double> settle_time_0_1;   ///< [s]
+    std::optional<double> settle_time_0_01;  ///< [s]
+    double tv_tau_early = 0.0;
+    double tv_thrust_early = 0.0;
+    double tv_tau_last_window = 0.0;
+    double tv_thrust_last_window = 0.0;
+    double motor_force_min = 0.0;
+    double motor_force_max = 0.0;
+    std::array<std::int64_t, 3> status_steps{};  ///< UAV-steps flying / held / failsafe
+  };
+
+  RunSummary(const Params& params, int n_uavs);
+
+  /// Step k's records (k = 0, 1, ... consecutively) and their stacked norms.
+  void add(std::int64_t k, std::span<const UavRecord> uavs, const StackedNorms& norms);
+
+  Result result() const;
+  std::int64_t window_start_step() const { return window_start_; }
+  const Params& params() const { return p_; }
+
+ private:
+  Params p_;
+  std::int64_t window_start_;
+  std::int64_t early_end_;
+  Result r_;
+  bool first_ = true;
+  std::vector<double> prev_thrust_;
+  std::vector<Vec3> prev_tau_;
+  std::optional<std::int64_t> last_above_0_1_;
+  std::optional<std::int64_t> last_above_0_01_;
+  std::int64_t last_step_ = -1;
+};
+
+}  // namespace hfc::monitor
