@@ -16,7 +16,8 @@ AttitudeController::Output AttitudeController::compute(const Input& in) const {
   Output out;
   // Eq (34).
   out.delta_x = in.x_a - in.x_a_ref;
-  out.delta_x(2) = std::remainder(out.delta_x(2), 2.0 * M_PI);  // not in paper: shortest yaw error
+  if (std::abs(out.delta_x(2)) > M_PI)
+    out.delta_x(2) = std::remainder(out.delta_x(2), 2.0 * M_PI);  // not in paper: shortest yaw error
   out.delta_v_hat = in.v_a - in.zeta1;
   // Eq (36).
   out.s_hat = out.delta_v_hat + p_.lambda * out.delta_x;

@@ -26,6 +26,7 @@ UavController::UavController(const Params& params, const UavState& initial, std:
       reference_(params.reference, params.uav_id),
       start_step_(start_step),
       next_step_(start_step),
+      next_reference_(reference_.at(time(start_step))),
       virtual_agent_(params.virtual_agent, params.pinning, initial.position(), initial.velocity()),
       observer_(params.observer, params.t_step, initial.x, initial.v),
       position_(params.position),
@@ -52,9 +53,8 @@ UavController::Output UavController::step(std::int64_t k, const UavState& measur
     }
   }
 
-  const double t = time(k);
   const std::int64_t local = k - start_step_;
-  const ReferenceSample ref = reference_.at(t);
+  const ReferenceSample ref = next_reference_;
   Diagnostics& d = out.diag;
   d.reference = ref.position;
   d.virtual_error = virtual_agent_.error(ref);
@@ -125,13 +125,15 @@ UavController::Output UavController::step(std::int64_t k, const UavState& measur
   }
 
   // Advance to k + 1: the observer with the applied u_i - g_bar_i (Eq 19), the virtual agent by Eq (10).
-  Vec6 known = applied_input(p_.airframe, measured.angles(), g.thrust, att.tau);
-  const Vec3 angles_end = measured.angles() + p_.t_step * measured.rates();
-  const Vec6 known_rate = (applied_input(p_.airframe, angles_end, g.thrust, att.tau) - known) / p_.t_step;
-  known(2) -= p_.airframe.gravity;
-  observer_.advance(known, known_rate);
+  // The known input is first order over the interval: the thrust direction turns with the
+  // measured rates (holding it constant instead excites the NN mode; see NeuralObserver).
+  AppliedInput known =
+      applied_input_with_rate(p_.airframe, measured.angles(), measured.rates(), g.thrust, att.tau);
+  known.value(2) -= p_.airframe.gravity;
+  observer_.advance(known.value, known.rate);
   virtual_agent_.advance(va.accel, p_.t_step);
   ++next_step_;
+  next_reference_ = reference_.at(time(next_step_));
   out.valid = true;
   return out;
 }

@@ -104,7 +104,7 @@ class UavController {
   std::int64_t next_step() const { return next_step_; }
 
   /// This UAV's virtual error for step next_step().
-  VirtualError virtual_error() const { return virtual_agent_.error(reference_.at(time(next_step_))); }
+  VirtualError virtual_error() const { return virtual_agent_.error(next_reference_); }
 
   /// Runs step k (must equal next_step()).  Never throws; an invalid input leaves the state untouched.
   Output step(std::int64_t k, const UavState& measured, std::span<const NeighbourError> neighbours);
@@ -116,6 +116,7 @@ class UavController {
   FormationReference reference_;
   std::int64_t start_step_;
   std::int64_t next_step_;
+  ReferenceSample next_reference_;  ///< Eq (46) at t_{next_step}
   VirtualAgent virtual_agent_;
   NeuralObserver observer_;
   PositionController position_;

@@ -11,9 +11,10 @@
 // observer's estimate against it.
 //
 // Integration: classical RK4 with the motor forces held over the control step (zero-order hold),
-// split into a configurable number of sub-steps.  Angles are Euler angles and their rates are the
+// split into `substeps` equal sub-steps.  Angles are Euler angles and their rates are the
 // Euler-angle rates, exactly as Eq (1) writes them.
 #include "common/airframe_params.hpp"
+#include "common/angle_trig.hpp"
 #include "common/eigen_types.hpp"
 #include "common/uav_state.hpp"
 #include "plant/disturbance.hpp"
@@ -22,10 +23,11 @@ namespace hfc::plant {
 
 class Airframe {
  public:
-  Airframe(const AirframeParams& params, const Disturbance& disturbance)
-      : p_(params), disturbance_(disturbance) {}
+  /// dt [s] is the control step, split into substeps >= 1 RK4 steps.
+  Airframe(const AirframeParams& params, const Disturbance& disturbance, double dt, int substeps);
 
   const AirframeParams& params() const { return p_; }
+  const Disturbance& disturbance() const { return disturbance_; }
 
   /// f_i of Eqs (3) and (5): drag and gyroscopic terms.
   Vec6 drift(const Vec6& v) const;
@@ -36,12 +38,18 @@ class Airframe {
   /// Eq (1): dv/dt for motor forces u [N] at time t [s].
   Vec6 acceleration(const UavState& s, const Vec4& motor_forces, double t) const;
 
-  /// RK4 over [t, t + dt] with the motor forces held, in `substeps` equal sub-steps (>= 1).
-  UavState step(const UavState& s, const Vec4& motor_forces, double t, double dt, int substeps) const;
+  /// RK4 over [t, t + dt] with the motor forces held.
+  UavState step(const UavState& s, const Vec4& motor_forces, double t) const;
 
  private:
+  Vec6 acceleration(const UavState& s, const AngleTrig& trig, double thrust, const Vec3& tau,
+                    const Vec6& w_bar) const;
+
   AirframeParams p_;
   Disturbance disturbance_;
+  double dt_;
+  int substeps_;
+  Disturbance::Stepper stepper_;
 };
 
 }  // namespace hfc::plant

@@ -19,6 +19,11 @@ class Disturbance {
     Vec6 phase_step = (Vec6() << M_PI / 6, M_PI / 5, M_PI / 4, -M_PI / 6, -M_PI / 5, -M_PI / 4).finished();
   };
 
+  /// w_bar at the three RK4 sample times of one step: t, t + h/2, t + h.
+  struct StepSamples {
+    Vec6 start, mid, end;
+  };
+
   Disturbance() = default;
   Disturbance(const Params& params, int uav_id)
       : amplitude_(params.amplitude), omega_(params.omega), phase_(params.phase_step * static_cast<double>(uav_id)) {}
@@ -28,6 +33,36 @@ class Disturbance {
     Vec6 w;
     for (int k = 0; k < 6; ++k) w(k) = amplitude_(k) * std::sin(omega_(k) * t + phase_(k));
     return w;
+  }
+
+  /// Precomputed angle-addition factors for one sub-step length h [s].
+  struct Stepper {
+    Vec6 sin_half = Vec6::Zero(), cos_half = Vec6::Ones();  ///< sin, cos(w h / 2)
+    Vec6 sin_full = Vec6::Zero(), cos_full = Vec6::Ones();  ///< sin, cos(w h)
+  };
+  Stepper stepper(double h) const {
+    Stepper s;
+    for (int k = 0; k < 6; ++k) {
+      s.sin_half(k) = std::sin(0.5 * omega_(k) * h);
+      s.cos_half(k) = std::cos(0.5 * omega_(k) * h);
+      s.sin_full(k) = std::sin(omega_(k) * h);
+      s.cos_full(k) = std::cos(omega_(k) * h);
+    }
+    return s;
+  }
+
+  /// at(t), at(t + h/2) and at(t + h) from one sine and cosine per axis (angle addition), with the
+  /// factors of stepper(h).  Equal to at() up to rounding.
+  StepSamples over_step(double t, const Stepper& st) const {
+    StepSamples s;
+    for (int k = 0; k < 6; ++k) {
+      const double a = omega_(k) * t + phase_(k);
+      const double sa = std::sin(a), ca = std::cos(a);
+      s.start(k) = amplitude_(k) * sa;
+      s.mid(k) = amplitude_(k) * (sa * st.cos_half(k) + ca * st.sin_half(k));
+      s.end(k) = amplitude_(k) * (sa * st.cos_full(k) + ca * st.sin_full(k));
+    }
+    return s;
   }
 
  private:

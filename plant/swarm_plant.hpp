@@ -32,7 +32,6 @@ class SwarmPlant {
   std::vector<UavState> states_;
   std::vector<UavState> next_;
   double t_step_;
-  int substeps_;
   std::int64_t k_ = 0;
 };
 
