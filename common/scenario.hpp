@@ -23,7 +23,8 @@ struct UavConfig {
 
 struct Scenario {
   std::string name;
-  std::string source;  ///< file it was loaded from, for messages
+  std::string source;         ///< file it was loaded from, for messages
+  std::string resolved_yaml;  ///< the configuration as loaded: bases merged, command-line overrides applied
 
   // simulation
   double t_step = 1e-3;            ///< control period [s]

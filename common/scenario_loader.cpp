@@ -1,6 +1,7 @@
 #include "common/scenario_loader.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -73,29 +74,42 @@ void read_loop(YamlMap m, P& p) {
   m.finish();
 }
 
-}  // namespace
-
-std::optional<agents::Variant> parse_variant(const std::string& name) {
-  if (name == "tsc") return agents::Variant::kTsc;
-  if (name == "toc") return agents::Variant::kToc;
-  return std::nullopt;
-}
-
-const char* variant_name(agents::Variant v) { return v == agents::Variant::kTsc ? "tsc" : "toc"; }
-
-Scenario parse_scenario(const std::string& yaml_text, const std::string& source, const ScenarioOverrides& overrides) {
-  ConfigProblems problems(source);
+// Parses one file and, when it says `extends: BASE` (a path relative to it), merges it over BASE.
+YAML::Node load_with_bases(const std::string& yaml_text, const std::string& source, ConfigProblems& problems,
+                           std::vector<std::string>& chain) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    problems.add("(yaml)", std::string("not valid YAML: ") + e.msg, e.mark.line);
-    throw ConfigError(problems.messages());
+    ConfigProblems p(source);
+    p.add("(yaml)", std::string("not valid YAML: ") + e.msg, e.mark.line);
+    throw ConfigError(p.messages());
   }
-  if (!root || root.IsNull()) {
-    problems.add("(top level)", "file is empty");
-    throw ConfigError(problems.messages());
-  }
+  if (!root || root.IsNull()) throw ConfigError({source + ":(top level): file is empty"});
+  if (!root.IsMap() || !root["extends"]) return root;
+  const YAML::Node ext = root["extends"];
+  if (!ext.IsScalar()) throw ConfigError({source + ":extends: must be a file name"});
+  const std::filesystem::path base_path = std::filesystem::path(source).parent_path() / ext.Scalar();
+  const std::string base = base_path.lexically_normal().string();
+  for (const auto& seen : chain)
+    if (seen == base) throw ConfigError({source + ":extends: cycle through " + base});
+  std::ifstream in(base);
+  if (!in) throw ConfigError({source + ":extends: cannot open " + base});
+  std::stringstream buf;
+  buf << in.rdbuf();
+  chain.push_back(base);
+  const YAML::Node base_root = load_with_bases(buf.str(), base, problems, chain);
+  root.remove("extends");
+  problems.omit_lines();
+  return merge_yaml(base_root, root);
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source, const ScenarioOverrides& overrides) {
+  ConfigProblems problems(source);
+  std::vector<std::string> chain{std::filesystem::path(source).lexically_normal().string()};
+  const YAML::Node root = load_with_bases(yaml_text, source, problems, chain);
 
   Scenario s;
   s.source = source;
@@ -223,8 +237,22 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   }
 
   if (!problems.empty()) throw ConfigError(problems.messages());
+
+  YAML::Node resolved = YAML::Clone(root);
+  if (overrides.variant) resolved["simulation"]["variant"] = variant_name(s.variant);
+  if (overrides.duration) resolved["simulation"]["duration"] = s.duration;
+  if (overrides.t_step) resolved["simulation"]["t_step"] = s.t_step;
+  s.resolved_yaml = "# resolved from " + source + "\n" + YAML::Dump(resolved) + "\n";
   return s;
 }
+
+std::optional<agents::Variant> parse_variant(const std::string& name) {
+  if (name == "tsc") return agents::Variant::kTsc;
+  if (name == "toc") return agents::Variant::kToc;
+  return std::nullopt;
+}
+
+const char* variant_name(agents::Variant v) { return v == agents::Variant::kTsc ? "tsc" : "toc"; }
 
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
   std::ifstream in(path);

@@ -7,7 +7,7 @@ namespace hfc {
 
 void ConfigProblems::add(const std::string& key, const std::string& message, int line) {
   std::string m = file_ + ":" + key + ": " + message;
-  if (line >= 0) m += " (line " + std::to_string(line + 1) + ")";
+  if (line >= 0 && lines_) m += " (line " + std::to_string(line + 1) + ")";
   messages_.push_back(std::move(m));
 }
 
@@ -18,6 +18,16 @@ std::string fmt(double v) {
   return os.str();
 }
 }  // namespace
+
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over) {
+  if (!base || !base.IsMap() || !over || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    out[key] = merge_yaml(base[key], kv.second);
+  }
+  return out;
+}
 
 Check<double> positive() {
   return [](const double& v) -> std::optional<std::string> {

@@ -22,6 +22,8 @@ class ConfigProblems {
  public:
   explicit ConfigProblems(std::string file) : file_(std::move(file)) {}
   void add(const std::string& key, const std::string& message, int line = -1);
+  /// Line numbers are meaningless once files are merged (extends:); then they are left out.
+  void omit_lines() { lines_ = false; }
   bool empty() const { return messages_.empty(); }
   const std::vector<std::string>& messages() const { return messages_; }
   const std::string& file() const { return file_; }
@@ -29,7 +31,11 @@ class ConfigProblems {
  private:
   std::string file_;
   std::vector<std::string> messages_;
+  bool lines_ = true;
 };
+
+/// Deep merge for `extends:`: mappings merge key by key, anything else in `over` replaces `base`.
+YAML::Node merge_yaml(const YAML::Node& base, const YAML::Node& over);
 
 /// A check returns an error message, or nothing when the value is fine.
 template <typename T>

@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -63,8 +64,10 @@ int main(int argc, char** argv) {
                                    s.t_step,  s.duration,  s.size()};
     hfc::monitor::RunSummary::Params sp{s.t_step, s.total_steps(), s.bound_window, 4.0};
     hfc::monitor::RunRecorder recorder(out_dir, meta, sp, s.record_every_steps);
-    std::filesystem::copy_file(config_path, std::filesystem::path(out_dir) / "config.yaml",
-                               std::filesystem::copy_options::overwrite_existing);
+    {
+      std::ofstream cfg(std::filesystem::path(out_dir) / "config.yaml");
+      cfg << s.resolved_yaml;
+    }
 
     hfc::sim::SwarmSimulation sim(s);
     std::vector<hfc::monitor::UavRecord> records(static_cast<size_t>(s.size()));

@@ -1,1 +1,13 @@
+function(hfc_unit_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock hfc_warnings)
+  target_compile_definitions(${name} PRIVATE HFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit)
+endfunction()
 
+add_subdirectory(common)
+add_subdirectory(plant)
+add_subdirectory(agents)
+add_subdirectory(monitor)
+add_subdirectory(sim)

@@ -1,0 +1,2 @@
+hfc_unit_test(hfc_monitor_test SOURCES formation_metrics_test.cpp run_summary_test.cpp run_recorder_test.cpp
+  LIBS hfc_recorder)

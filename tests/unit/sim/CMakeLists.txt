@@ -1,0 +1,1 @@
+hfc_unit_test(hfc_simulation_test SOURCES swarm_simulation_test.cpp LIBS hfc_simulation hfc_config)
