@@ -24,7 +24,7 @@ NeuralObserver::NeuralObserver(const Params& params, double t_step, const Vec6& 
 }
 
 Vec12 NeuralObserver::activation(const Vec6& x, const Vec6& v) const {
-  // Eq (12): identity activation.
+  // Section 2.3 (after Eq 9): identity activation.
   Vec12 phi;
   phi << x, v;
   if (p_.activation == Activation::kNormCapped) {

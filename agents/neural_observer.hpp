@@ -5,7 +5,7 @@
 //   Eq (21)  s_tilde = v_tilde + lambda_tilde x_tilde,   x_tilde = x - x_hat,  v_tilde = v - v_hat
 //   Eq (22)  u_hat = W_hat^T phi(x, v) + lambda_tilde v_tilde + c_tilde s_tilde + k_tilde x_tilde
 //   Eq (23)  dW_hat/dt = eta_1 phi s_tilde^T - eta_2 ||s_tilde|| W_hat
-//   Eq (12)  phi(x, v) = [x; v] in R^12 (identity activation), W_hat in R^{12x6}
+//   Sec 2.3  phi(x, v) = [x; v] in R^12 (identity activation, after Eq 9), W_hat in R^{12x6}
 //
 // The estimate handed to the controllers is w_hat = u_hat, the full Eq (22) output ("we have
 // u_hat_i = w_hat_i").
@@ -36,7 +36,7 @@ class NeuralObserver {
     kPredictedRk4,     ///< RK4 with x, v extrapolated by the applied acceleration u - g_bar + w_hat_k
   };
   enum class Activation {
-    kIdentity,    ///< Eq (12): phi = [x; v]
+    kIdentity,    ///< Section 2.3 (after Eq 9): phi = [x; v]
     kNormCapped,  ///< phi = [x; v] min(1, phi_max / ||[x; v]||), not in paper
   };
 

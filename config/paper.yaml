@@ -55,7 +55,7 @@ uavs:
 virtual_agent: {u_max: 0.2, tau_e: 0.5, psi_e: 0.05, c: 1.0, lambda: 2.0, k: 1.5, tau_u: 0.19, psi_u: 0.01}
 
 # Eqs (19)-(23).  discretisation: forward_euler | held_rk4 | extrapolated_rk4 | semi_implicit.
-# activation: identity (Eq 12) | norm_capped (not in paper; ||phi|| <= phi_max).
+# activation: identity (Section 2.3, phi = [x; v]) | norm_capped (not in paper; ||phi|| <= phi_max).
 observer: {lambda: 2.0, c: 4.0, k: 4.0, eta1: 20.0, eta2: 0.5, discretisation: extrapolated_rk4, activation: identity}
 
 position_loop: {lambda: 2.0, c: 2.0, k: 2.0}   # Eqs (28), (41)
