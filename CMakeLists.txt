@@ -23,15 +23,15 @@ target_compile_options(hfc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow 
 target_link_libraries(hfc_warnings INTERFACE hfc_cxx_standard)
 
 # Data flow: config -> plant -> agents -> plant, with the monitor observing.
+if(HFC_BUILD_DDS)
+  add_subdirectory(idl)
+endif()
 add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(agents)
 add_subdirectory(monitor)
 add_subdirectory(sim)
 add_subdirectory(bench)
-if(HFC_BUILD_DDS)
-  add_subdirectory(idl)
-endif()
 
 if(HFC_BUILD_TESTS)
   enable_testing()

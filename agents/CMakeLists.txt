@@ -8,3 +8,10 @@ add_library(hfc_agents_core
   uav_controller.cpp
   virtual_agent.cpp)
 target_link_libraries(hfc_agents_core PUBLIC hfc_common PRIVATE hfc_warnings)
+
+if(HFC_BUILD_DDS)
+  add_library(hfc_agent_node agent_node.cpp)
+  target_link_libraries(hfc_agent_node PUBLIC hfc_scenario spdlog::spdlog PRIVATE hfc_agents_core hfc_dds hfc_warnings)
+  add_executable(hfc_agent main.cpp)
+  target_link_libraries(hfc_agent PRIVATE hfc_agent_node hfc_app hfc_warnings)
+endif()

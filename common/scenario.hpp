@@ -21,6 +21,17 @@ struct UavConfig {
   Vec3 initial_position = Vec3::Zero();    ///< [m]; every other initial state is zero
 };
 
+/// How the processes talk (the DDS runner only; hfc_sim ignores it).
+struct DdsConfig {
+  int domain = 0;                     ///< DDS domain id, 0..232
+  std::string profiles_file;          ///< Fast DDS XML profiles, absolute (resolved against the config file)
+  std::string transport = "shm";      ///< "shm" | "udp": selects participant profile hfc_<transport>
+  double ready_timeout = 30.0;        ///< [s] the plant waits this long for every agent to be ready
+  double step_timeout = 10.0;         ///< [s] a lockstep wait longer than this is an error
+  bool realtime = false;              ///< pace steps to wall time instead of lockstep
+  double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
+};
+
 struct Scenario {
   std::string name;
   std::string source;         ///< file it was loaded from, for messages
@@ -48,6 +59,8 @@ struct Scenario {
   double t_diff = 0.01;  ///< Algorithm 1 window [s], a multiple of t_step
   agents::UavController::DifferentiatorParams differentiator;
   agents::IntroductionFunction introduction;
+
+  DdsConfig dds;
 
   int size() const { return static_cast<int>(uavs.size()); }
   std::int64_t total_steps() const;

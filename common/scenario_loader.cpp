@@ -209,6 +209,24 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     f.read("gamma2", s.introduction.gamma2, true, positive());
     f.finish();
   }
+  {
+    YamlMap d = top.map("dds");
+    d.read("domain", s.dds.domain, false, [](const int& v) -> std::optional<std::string> {
+      if (v >= 0 && v <= 232) return std::nullopt;
+      return "must be in [0, 232] (Fast DDS port mapping), got " + std::to_string(v);
+    });
+    std::string profiles = "dds/hfc_profiles.xml";
+    d.read("profiles", profiles);
+    const std::filesystem::path pp(profiles);
+    s.dds.profiles_file =
+        (pp.is_absolute() ? pp : std::filesystem::path(source).parent_path() / pp).lexically_normal().string();
+    d.read_enum("transport", s.dds.transport, {{"shm", std::string("shm")}, {"udp", std::string("udp")}});
+    d.read("ready_timeout", s.dds.ready_timeout, false, positive());
+    d.read("step_timeout", s.dds.step_timeout, false, positive());
+    d.read("realtime", s.dds.realtime);
+    d.read("rate_factor", s.dds.rate_factor, false, positive());
+    d.finish();
+  }
   top.finish();
 
   for (UavConfig& u : s.uavs) u.airframe.gravity = s.gravity;
@@ -222,6 +240,21 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   if (overrides.t_step) {
     if (!(*overrides.t_step > 0.0)) problems.add("--t-step", "must be > 0");
     s.t_step = *overrides.t_step;
+  }
+
+  if (overrides.domain) {
+    if (*overrides.domain < 0 || *overrides.domain > 232) problems.add("--domain", "must be in [0, 232]");
+    s.dds.domain = *overrides.domain;
+  }
+  if (overrides.transport) {
+    if (*overrides.transport != "shm" && *overrides.transport != "udp")
+      problems.add("--transport", "must be shm or udp, got '" + *overrides.transport + "'");
+    s.dds.transport = *overrides.transport;
+  }
+  if (overrides.realtime) s.dds.realtime = *overrides.realtime;
+  if (overrides.rate_factor) {
+    if (!(*overrides.rate_factor > 0.0)) problems.add("--rate-factor", "must be > 0");
+    s.dds.rate_factor = *overrides.rate_factor;
   }
 
   // Cross-field checks.
@@ -242,6 +275,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
   if (overrides.variant) resolved["simulation"]["variant"] = variant_name(s.variant);
   if (overrides.duration) resolved["simulation"]["duration"] = s.duration;
   if (overrides.t_step) resolved["simulation"]["t_step"] = s.t_step;
+  if (overrides.domain) resolved["dds"]["domain"] = s.dds.domain;
+  if (overrides.transport) resolved["dds"]["transport"] = s.dds.transport;
+  if (overrides.realtime) resolved["dds"]["realtime"] = s.dds.realtime;
+  if (overrides.rate_factor) resolved["dds"]["rate_factor"] = s.dds.rate_factor;
   s.resolved_yaml = "# resolved from " + source + "\n" + YAML::Dump(resolved) + "\n";
   return s;
 }

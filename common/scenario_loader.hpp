@@ -15,6 +15,10 @@ struct ScenarioOverrides {
   std::optional<agents::Variant> variant;
   std::optional<double> duration;  ///< [s]
   std::optional<double> t_step;    ///< [s]
+  std::optional<int> domain;       ///< DDS domain id
+  std::optional<std::string> transport;  ///< "shm" | "udp"
+  std::optional<bool> realtime;
+  std::optional<double> rate_factor;
 };
 
 /// Throws ConfigError (every problem, "file:key: message") or never returns an invalid scenario.

@@ -66,3 +66,13 @@ attitude_loop: {lambda: 2.0, c: 4.0, k: 4.0}   # Eqs (36), (42)
 differentiator: {t_diff: 0.01, zeta1_max: 0.2, zeta2_max: 0.1, algorithm1: intent}
 
 introduction: {gamma1: 4.0, gamma2: 2.0}       # Eq (40)
+
+# The multi-process DDS runner (hfc_launch, hfc_plant, hfc_agent, hfc_monitor).
+dds:
+  domain: 0
+  profiles: dds/hfc_profiles.xml   # relative to this file; FASTDDS_DEFAULT_PROFILES_FILE overrides it
+  transport: shm                   # shm | udp (loopback): participant profile hfc_shm | hfc_udp
+  ready_timeout: 30.0              # [s] the plant waits this long for every agent to be ready
+  step_timeout: 10.0               # [s] a lockstep wait longer than this is an error
+  realtime: false                  # false: lockstep (exact); true: paced to wall time
+  rate_factor: 1.0                 # real-time speed-up

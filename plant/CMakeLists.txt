@@ -5,3 +5,10 @@ target_link_libraries(hfc_airframe PUBLIC hfc_common PRIVATE hfc_warnings)
 # Every airframe of a scenario, stepped together (pure).
 add_library(hfc_swarm_plant swarm_plant.cpp)
 target_link_libraries(hfc_swarm_plant PUBLIC hfc_airframe hfc_scenario PRIVATE hfc_warnings)
+
+if(HFC_BUILD_DDS)
+  add_library(hfc_plant_node plant_node.cpp)
+  target_link_libraries(hfc_plant_node PUBLIC hfc_swarm_plant spdlog::spdlog PRIVATE hfc_dds hfc_warnings)
+  add_executable(hfc_plant main.cpp)
+  target_link_libraries(hfc_plant PRIVATE hfc_plant_node hfc_app hfc_warnings)
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+// DDS adapter of one UAV's controller (hfc_agent).  It turns samples into core types, calls
+// UavController, and publishes; it contains no control math.
+//
+// Lockstep protocol (identical to hfc_sim's order, so the two runs are equal):
+//   start-up  publish the virtual error for step 0, wait until the plant and every in-neighbour are
+//             matched, report READY
+//   step k    on the plant's state for step k, wait for every in-neighbour's error for step k, run
+//             UavController::step, publish the motor command and diagnostics for step k, then this
+//             UAV's virtual error for step k + 1
+//   end       on the plant's final state, report DONE and return 0
+// Real-time mode does not wait for neighbours: it uses the newest error each has sent for a step <= k.
+#include <atomic>
+#include <memory>
+
+#include <spdlog/logger.h>
+
+#include "common/scenario.hpp"
+
+namespace hfc::agents {
+
+class AgentNode {
+ public:
+  struct Options {
+    int uav_id = 1;              ///< 1-based
+    bool expect_monitor = true;  ///< wait for a monitor to match before READY, and publish diagnostics
+  };
+
+  /// Creates every DDS entity; throws std::runtime_error naming what failed.
+  AgentNode(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> log);
+  ~AgentNode();
+
+  /// Runs until the plant's final step (0), a stop request (130) or a failure (1, or 4 for a timeout).
+  int run(const std::atomic<bool>& stop);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hfc::agents

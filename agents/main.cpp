@@ -1,0 +1,37 @@
+// hfc_agent --uav N: one UAV's hierarchical formation controller as a DDS process.
+// Exit codes: see common/app/process_main.hpp and the README.
+#include <CLI/CLI.hpp>
+
+#include "agents/agent_node.hpp"
+#include "common/app/process_main.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hfc_agent: one UAV's controller (virtual agent, neural observer, sliding-mode loops) over DDS"};
+  hfc::app::CommonOptions common;
+  hfc::app::add_common_options(app, common);
+  hfc::agents::AgentNode::Options opt;
+  bool no_monitor = false;
+  app.add_option("--uav", opt.uav_id, "this agent's UAV id (1-based)")->required();
+  app.add_flag("--no-monitor", no_monitor, "do not wait for a monitor and publish no diagnostics");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? hfc::app::kOk : hfc::app::kBadConfig;
+  }
+  opt.expect_monitor = !no_monitor;
+  auto log = hfc::app::make_logger("agent-" + std::to_string(opt.uav_id));
+  const auto scenario = hfc::app::load(common, *log);
+  if (!scenario) return hfc::app::kBadConfig;
+  if (opt.uav_id < 1 || opt.uav_id > scenario->size()) {
+    log->error("--uav {}: the scenario has UAVs 1..{}", opt.uav_id, scenario->size());
+    return hfc::app::kBadConfig;
+  }
+  const auto& stop = hfc::app::stop_flag();
+  try {
+    hfc::agents::AgentNode node(*scenario, opt, log);
+    return node.run(stop);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return hfc::app::kFailure;
+  }
+}

@@ -1,0 +1,83 @@
+#pragma once
+// One DDS participant of an hfc process, with its publisher and subscriber, built from the XML profiles
+// named in the scenario's dds section.  The constructor refuses (throws std::runtime_error with the
+// reason) any participant profile that could leave loopback: builtin transports on, a UDP transport
+// without an interface whitelist, or a multicast locator.  Readers and writers are created from
+// endpoint profiles by name, so QoS lives in config/dds/*.xml and not in code.
+#include <map>
+#include <memory>
+#include <string>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "common/scenario.hpp"
+
+namespace hfc::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// Loads the scenario's profiles file once per process, unless FASTDDS_DEFAULT_PROFILES_FILE is set
+/// (Fast DDS has then loaded that file itself, and it must define the hfc_* profile names).
+void load_profiles(const DdsConfig& cfg);
+
+/// Participant profile for the configured transport: "hfc_shm" or "hfc_udp".
+std::string participant_profile(const DdsConfig& cfg);
+
+class Participant {
+ public:
+  /// swarm_size sizes the UDP maxInitialPeersRange (2N + 8); name is the participant name.
+  Participant(const DdsConfig& cfg, int swarm_size, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// Registers type T (a fastddsgen PubSubType) once.
+  template <typename T>
+  void register_type() {
+    fdds::TypeSupport type(new T());
+    const std::string name = type.get_type_name();
+    if (types_.count(name)) return;
+    if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("cannot register DDS type " + name);
+    types_.emplace(name, type);
+  }
+
+  template <typename T>
+  fdds::DataWriter* writer(const std::string& topic, const std::string& profile,
+                           fdds::DataWriterListener* listener = nullptr) {
+    register_type<T>();
+    return make_writer(topic, T().getName(), profile, listener);
+  }
+
+  template <typename T>
+  fdds::DataReader* reader(const std::string& topic, const std::string& profile,
+                           fdds::DataReaderListener* listener = nullptr) {
+    register_type<T>();
+    return make_reader(topic, T().getName(), profile, listener);
+  }
+
+  fdds::DomainParticipant* get() const { return participant_; }
+  const std::string& profile() const { return profile_; }
+
+ private:
+  fdds::Topic* topic(const std::string& name, const std::string& type);
+  fdds::DataWriter* make_writer(const std::string& topic, const std::string& type, const std::string& profile,
+                                fdds::DataWriterListener* listener);
+  fdds::DataReader* make_reader(const std::string& topic, const std::string& type, const std::string& profile,
+                                fdds::DataReaderListener* listener);
+
+  std::string profile_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::TypeSupport> types_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace hfc::dds

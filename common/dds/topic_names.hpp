@@ -1,0 +1,22 @@
+#pragma once
+// DDS topic names of hfc (types in idl/hfc.idl).  One state topic and one virtual-error topic per UAV,
+// so that an agent's readers are exactly its graph edges.
+#include <string>
+
+namespace hfc::dds {
+
+inline std::string state_topic(int uav_id) { return "hfc/state/uav" + std::to_string(uav_id); }
+inline std::string virtual_error_topic(int uav_id) { return "hfc/virtual_error/uav" + std::to_string(uav_id); }
+inline const std::string kCommandTopic = "hfc/command";
+inline const std::string kDiagnosticsTopic = "hfc/diagnostics";
+inline const std::string kTelemetryTopic = "hfc/plant/telemetry";
+inline const std::string kAgentStatusTopic = "hfc/agent/status";
+inline const std::string kPlantStatusTopic = "hfc/plant/status";
+
+// Endpoint profile names in config/dds/hfc_profiles.xml.
+inline const std::string kLockstepProfile = "hfc_lockstep";
+inline const std::string kErrorProfile = "hfc_error";
+inline const std::string kRecordProfile = "hfc_record";
+inline const std::string kStatusProfile = "hfc_status";
+
+}  // namespace hfc::dds

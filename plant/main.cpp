@@ -1,0 +1,30 @@
+// hfc_plant: every airframe of the scenario (Eq 1) as one DDS process.
+// Exit codes: see common/app/process_main.hpp and the README.
+#include <CLI/CLI.hpp>
+
+#include "common/app/process_main.hpp"
+#include "plant/plant_node.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hfc_plant: simulates every airframe and drives the lockstep (or real-time) loop over DDS"};
+  hfc::app::CommonOptions common;
+  hfc::app::add_common_options(app, common);
+  bool no_monitor = false;
+  app.add_flag("--no-monitor", no_monitor, "do not wait for a monitor and publish no telemetry");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? hfc::app::kOk : hfc::app::kBadConfig;
+  }
+  auto log = hfc::app::make_logger("plant");
+  const auto scenario = hfc::app::load(common, *log);
+  if (!scenario) return hfc::app::kBadConfig;
+  const auto& stop = hfc::app::stop_flag();
+  try {
+    hfc::plant::PlantNode node(*scenario, {.expect_monitor = !no_monitor}, log);
+    return node.run(stop);
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    return hfc::app::kFailure;
+  }
+}

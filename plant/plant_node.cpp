@@ -1,0 +1,306 @@
+#include "plant/plant_node.hpp"
+
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/dds/eigen_array.hpp"
+#include "common/dds/participant.hpp"
+#include "common/dds/topic_names.hpp"
+#include "idl/hfcPubSubTypes.h"
+#include "plant/swarm_plant.hpp"
+
+namespace hfc::plant {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+struct PlantNode::Impl : public fdds::DataReaderListener {
+  Impl(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> logger)
+      : s(scenario),
+        opt(options),
+        log(std::move(logger)),
+        n(scenario.size()),
+        participant(scenario.dds, scenario.size(), "plant"),
+        plant(scenario),
+        commands(static_cast<size_t>(n)),
+        agent_phase(static_cast<size_t>(n), -1),
+        held(static_cast<size_t>(n)),
+        applied(static_cast<size_t>(n)) {
+    using namespace hfc::msg;
+    for (int i = 0; i < n; ++i)
+      state_writers.push_back(participant.writer<UavStatePubSubType>(dds::state_topic(i + 1), dds::kLockstepProfile));
+    if (opt.expect_monitor)
+      telemetry_writer = participant.writer<PlantTelemetryPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
+    status_writer = participant.writer<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
+    command_reader = participant.reader<MotorCommandPubSubType>(dds::kCommandTopic, dds::kLockstepProfile);
+    agent_status_reader = participant.reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
+    // Before any command: the hover split m g / 4 per motor (also the real-time hold value).
+    for (int i = 0; i < n; ++i) {
+      const auto& a = s.uavs[static_cast<size_t>(i)].airframe;
+      held[static_cast<size_t>(i)] = Vec4::Constant(a.mass * a.gravity / 4.0);
+    }
+    telemetry.uavs().resize(static_cast<size_t>(n));
+    for (fdds::DataReader* r : {command_reader, agent_status_reader}) {
+      r->set_listener(this);
+      on_data_available(r);
+    }
+  }
+
+  ~Impl() override {
+    command_reader->set_listener(nullptr);
+    agent_status_reader->set_listener(nullptr);
+  }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    if (reader == command_reader) {
+      msg::MotorCommand m;
+      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        const int i = m.uav_id() - 1;
+        if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
+          ++rejected;
+          continue;
+        }
+        commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
+      }
+    } else if (reader == agent_status_reader) {
+      msg::AgentStatus m;
+      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex);
+        const int i = m.uav_id() - 1;
+        if (i >= 0 && i < n) agent_phase[static_cast<size_t>(i)] = static_cast<int>(m.phase());
+      }
+    }
+    cv.notify_all();
+  }
+
+  static int matched(fdds::DataWriter* w) {
+    fdds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count;
+  }
+  static int matched(fdds::DataReader* r) {
+    fdds::SubscriptionMatchedStatus st;
+    r->get_subscription_matched_status(st);
+    return st.current_count;
+  }
+
+  /// UAVs (1-based) not yet ready, with the reason; empty when everyone is.
+  std::string not_ready() {
+    std::ostringstream os;
+    std::vector<int> phases;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      phases = agent_phase;
+    }
+    for (int i = 0; i < n; ++i) {
+      const int p = phases[static_cast<size_t>(i)];
+      if (p < 0)
+        os << " UAV " << i + 1 << " (no agent);";
+      else if (p != static_cast<int>(msg::AgentPhase::AGENT_READY) && p != static_cast<int>(msg::AgentPhase::AGENT_RUNNING))
+        os << " UAV " << i + 1 << " (agent not ready);";
+      else if (matched(state_writers[static_cast<size_t>(i)]) < 1)
+        os << " UAV " << i + 1 << " (state reader not matched);";
+    }
+    if (matched(command_reader) < n) os << " command writers matched " << matched(command_reader) << "/" << n << ";";
+    if (telemetry_writer && matched(telemetry_writer) < 1) os << " monitor;";
+    return os.str();
+  }
+
+  void publish_status(msg::PlantPhase phase, const std::string& message = "") {
+    msg::PlantStatus st;
+    st.phase(phase);
+    st.step(plant.step_index());
+    st.total_steps(s.total_steps());
+    st.realtime(s.dds.realtime);
+    st.rate_factor(s.dds.rate_factor);
+    st.message(message.substr(0, 255));
+    status_writer->write(&st);
+  }
+
+  void publish_states(bool final_step) {
+    state.t(plant.time());
+    state.step(plant.step_index());
+    state.final_step(final_step);
+    for (int i = 0; i < n; ++i) {
+      const UavState& x = plant.state(i);
+      state.uav_id(static_cast<uint16_t>(i + 1));
+      dds::put<6>(state.x(), x.x);
+      dds::put<6>(state.v(), x.v);
+      state_writers[static_cast<size_t>(i)]->write(&state);
+    }
+  }
+
+  void publish_telemetry(const std::vector<msg::UavMode>& modes) {
+    if (!telemetry_writer) return;
+    telemetry.step(plant.step_index());
+    telemetry.t(plant.time());
+    for (int i = 0; i < n; ++i) {
+      msg::UavTruth& u = telemetry.uavs()[static_cast<size_t>(i)];
+      const UavState& x = plant.state(i);
+      u.uav_id(static_cast<uint16_t>(i + 1));
+      dds::put<6>(u.x(), x.x);
+      dds::put<6>(u.v(), x.v);
+      dds::put<6>(u.w(), plant.uncertainty(i));
+      dds::put<4>(u.applied_motor_forces(), applied[static_cast<size_t>(i)]);
+      u.mode(modes[static_cast<size_t>(i)]);
+    }
+    telemetry.held_commands(held_count);
+    telemetry.deadline_misses(deadline_misses);
+    telemetry.step_rate(step_rate);
+    telemetry_writer->write(&telemetry);
+  }
+
+  int run(const std::atomic<bool>& stop) {
+    using namespace std::chrono;
+    const bool lockstep = !s.dds.realtime;
+    const std::int64_t total = s.total_steps();
+    publish_status(msg::PlantPhase::PLANT_WAITING, "waiting for agents");
+    const auto ready_deadline = Clock::now() + duration<double>(s.dds.ready_timeout);
+    for (std::string why = not_ready(); !why.empty(); why = not_ready()) {
+      if (stop) return 130;
+      if (Clock::now() > ready_deadline) {
+        log->error("not ready after {:.0f} s:{}", s.dds.ready_timeout, why);
+        publish_status(msg::PlantPhase::PLANT_FAILED, "not ready:" + why);
+        return 4;
+      }
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    publish_status(msg::PlantPhase::PLANT_RUNNING);
+    log->info("all {} agents ready; {} for {} steps ({})", n, lockstep ? "lockstep" : "real time", total,
+              participant.profile());
+
+    const duration<double> period(s.t_step / s.dds.rate_factor);
+    const auto t0 = Clock::now();
+    auto rate_mark = t0;
+    std::int64_t rate_steps = 0;
+    std::vector<msg::UavMode> modes(static_cast<size_t>(n), msg::UavMode::UAV_FLYING);
+    for (std::int64_t k = 0; k < total; ++k) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        current_step = k;
+      }
+      publish_states(false);
+      // Collect every command for step k.
+      const auto deadline = lockstep ? Clock::now() + duration<double>(s.dds.step_timeout)
+                                     : t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1));
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        auto all_in = [&] {
+          for (const auto& c : commands)
+            if (!c.count(k)) return false;
+          return true;
+        };
+        while (!all_in() && !stop) {
+          if (cv.wait_until(lock, deadline) == std::cv_status::timeout && !all_in()) break;
+        }
+        if (stop) return 130;
+        std::ostringstream late;
+        for (int i = 0; i < n; ++i) {
+          auto& c = commands[static_cast<size_t>(i)];
+          auto it = c.find(k);
+          if (it != c.end()) {
+            applied[static_cast<size_t>(i)] = held[static_cast<size_t>(i)] = it->second;
+            modes[static_cast<size_t>(i)] = msg::UavMode::UAV_FLYING;
+          } else {
+            late << " " << i + 1;
+            applied[static_cast<size_t>(i)] = held[static_cast<size_t>(i)];
+            modes[static_cast<size_t>(i)] = msg::UavMode::UAV_HELD;
+            ++held_count;
+          }
+          c.erase(c.begin(), c.upper_bound(k));
+        }
+        if (!late.str().empty()) {
+          if (lockstep) {
+            log->error("step {}: no command within {:.1f} s from UAV(s){}", k, s.dds.step_timeout, late.str());
+            lock.unlock();
+            publish_status(msg::PlantPhase::PLANT_FAILED, "lost UAV(s)" + late.str());
+            return 4;
+          }
+          ++deadline_misses;
+        }
+      }
+      publish_telemetry(modes);
+      if (!plant.step(applied)) {
+        log->error("diverged: non-finite state after step {} (t = {:.3f} s)", k, plant.time());
+        publish_status(msg::PlantPhase::PLANT_FAILED, "diverged");
+        return 3;
+      }
+      ++rate_steps;
+      const auto now = Clock::now();
+      if (now - rate_mark > seconds(1)) {
+        step_rate = static_cast<double>(rate_steps) / duration<double>(now - rate_mark).count();
+        rate_mark = now;
+        rate_steps = 0;
+        publish_status(msg::PlantPhase::PLANT_RUNNING);
+      }
+      if (!lockstep) std::this_thread::sleep_until(t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1)));
+    }
+    publish_states(true);
+    publish_status(msg::PlantPhase::PLANT_DONE);
+    const double wall = duration<double>(Clock::now() - t0).count();
+    log->info("done: {} steps in {:.2f} s ({:.0f} steps/s, {:.2f}x real time), {} held, {} deadline misses, {} rejected",
+              total, wall, static_cast<double>(total) / wall, static_cast<double>(total) * s.t_step / wall, held_count,
+              deadline_misses, rejected);
+    // Let the final samples reach every agent before the participant goes.
+    const auto linger = Clock::now() + seconds(2);
+    while (Clock::now() < linger && !stop) {
+      bool all_done = true;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        for (int p : agent_phase)
+          if (p != static_cast<int>(msg::AgentPhase::AGENT_DONE)) all_done = false;
+      }
+      if (all_done) break;
+      std::this_thread::sleep_for(milliseconds(5));
+    }
+    return 0;
+  }
+
+  const Scenario& s;
+  Options opt;
+  std::shared_ptr<spdlog::logger> log;
+  int n;
+  dds::Participant participant;
+  SwarmPlant plant;
+
+  std::vector<fdds::DataWriter*> state_writers;
+  fdds::DataWriter* telemetry_writer = nullptr;
+  fdds::DataWriter* status_writer = nullptr;
+  fdds::DataReader* command_reader = nullptr;
+  fdds::DataReader* agent_status_reader = nullptr;
+
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<std::map<std::int64_t, Vec4>> commands;  // per UAV, by step
+  std::vector<int> agent_phase;                         // msg::AgentPhase, -1 before any status
+  std::int64_t current_step = 0;
+  std::vector<Vec4> held;
+  std::vector<Vec4> applied;
+  std::uint64_t held_count = 0;
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t rejected = 0;
+  double step_rate = 0.0;
+
+  msg::UavState state;
+  msg::PlantTelemetry telemetry;
+};
+
+PlantNode::PlantNode(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> log)
+    : impl_(std::make_unique<Impl>(scenario, options, std::move(log))) {}
+PlantNode::~PlantNode() = default;
+int PlantNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
+
+}  // namespace hfc::plant
