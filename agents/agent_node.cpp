@@ -19,6 +19,7 @@
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/topic_names.hpp"
+#include "common/dds/write.hpp"
 #include "idl/hfcPubSubTypes.h"
 
 namespace hfc::agents {
@@ -35,6 +36,9 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         participant(scenario.dds, scenario.size(), "agent-" + std::to_string(options.uav_id)),
         controller(scenario.controller_params(index), scenario.initial_state(index)),
         neighbours(scenario.graph->in_neighbours(index)) {
+    for (int j = 0; j < scenario.size(); ++j)
+      for (const InNeighbour& nb : scenario.graph->in_neighbours(j))
+        if (nb.index == index) ++out_degree;
     using namespace hfc::msg;
     state_reader = participant.reader<UavStatePubSubType>(dds::state_topic(opt.uav_id), dds::kLockstepProfile);
     command_writer = participant.writer<MotorCommandPubSubType>(dds::kCommandTopic, dds::kLockstepProfile);
@@ -51,11 +55,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     diag.uav_id(static_cast<uint16_t>(opt.uav_id));
     command.uav_id(static_cast<uint16_t>(opt.uav_id));
     error_sample.uav_id(static_cast<uint16_t>(opt.uav_id));
-    // Listeners last, once every member they touch exists; then take what arrived before.
-    for (fdds::DataReader* r : all_readers()) {
-      r->set_listener(this);
-      on_data_available(r);
-    }
+    // Listeners last, once every member they touch exists.
+    for (fdds::DataReader* r : all_readers()) r->set_listener(this);
   }
 
   ~Impl() override {
@@ -70,41 +71,47 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     return r;
   }
 
-  // ---- listener callbacks (DDS threads) ----
-  void on_data_available(fdds::DataReader* reader) override {
+  // ---- listener (DDS threads): only wakes the main thread ----
+  void on_data_available(fdds::DataReader*) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      woken = true;
+    }
+    cv.notify_one();
+  }
+
+  /// Waits for a listener wake-up (at most 1 ms, so a notification DDS never delivers costs at most that),
+  /// then takes every available sample from every reader.  Main thread only.
+  void wait_and_drain() {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_for(lock, std::chrono::milliseconds(1), [this] { return woken; });
+      woken = false;
+    }
+    drain();
+  }
+
+  void drain() {
     fdds::SampleInfo info;
-    if (reader == state_reader) {
-      msg::UavState m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+    for (msg::UavState m; state_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+      if (info.valid_data) states.push_back(m);
+    for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+      if (info.valid_data) plant_phase = m.phase();
+    for (size_t j = 0; j < error_readers.size(); ++j) {
+      for (msg::VirtualError m; error_readers[j]->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
         if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        states.push_back(m);
-      }
-    } else if (reader == plant_status_reader) {
-      msg::PlantStatus m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        plant_phase = m.phase();
-      }
-    } else {
-      for (size_t j = 0; j < error_readers.size(); ++j) {
-        if (reader != error_readers[j]) continue;
-        msg::VirtualError m;
-        while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-          if (!info.valid_data) continue;
-          std::lock_guard<std::mutex> lock(mutex);
-          if (m.uav_id() != neighbours[j].index + 1 || !dds::all_finite(m.delta_x_bar()) ||
-              !dds::all_finite(m.delta_v_bar())) {
-            ++invalid_inputs;
-            continue;
-          }
-          errors[j][m.step()] = VirtualError{dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
+        if (m.uav_id() != neighbours[j].index + 1 || !dds::all_finite(m.delta_x_bar()) ||
+            !dds::all_finite(m.delta_v_bar())) {
+          ++invalid_inputs;
+          log->warn("rejected a virtual error on {} (uav_id {}, step {}, delta_x_bar[0] {})",
+                    dds::virtual_error_topic(neighbours[j].index + 1), m.uav_id(), m.step(), m.delta_x_bar()[0]);
+          continue;
         }
+        errors[j][m.step()] = VirtualError{dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
       }
     }
-    cv.notify_all();
   }
+
   // ---- helpers (main thread) ----
   static int matched_count(fdds::DataReader* r) {
     fdds::SubscriptionMatchedStatus st;
@@ -122,6 +129,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     std::ostringstream os;
     if (matched_count(state_reader) < 1) os << " plant state writer;";
     if (matched_count(command_writer) < 1) os << " plant command reader;";
+    if (matched_count(error_writer) < out_degree) os << " out-neighbours " << matched_count(error_writer) << "/" << out_degree << ";";
     for (size_t j = 0; j < error_readers.size(); ++j)
       if (matched_count(error_readers[j]) < 1) os << " virtual error of UAV " << neighbours[j].index + 1 << ";";
     if (diag_writer && matched_count(diag_writer) < 1) os << " monitor;";
@@ -137,7 +145,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     st.steps(steps);
     st.invalid_inputs(invalid_inputs);
     st.pid(static_cast<int64_t>(::getpid()));
-    status_writer->write(&st);
+    dds::write(status_writer, st, *log);
   }
 
   void publish_error() {
@@ -145,13 +153,13 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     error_sample.step(controller.next_step());
     dds::put<3>(error_sample.delta_x_bar(), e.delta_x_bar);
     dds::put<3>(error_sample.delta_v_bar(), e.delta_v_bar);
-    error_writer->write(&error_sample);
+    dds::write(error_writer, error_sample, *log);
   }
 
   void publish_output(std::int64_t k, const UavController::Output& out) {
     command.step(k);
     dds::put<4>(command.motor_forces(), out.motor_forces);
-    command_writer->write(&command);
+    dds::write(command_writer, command, *log);
     if (!diag_writer) return;
     const auto& d = out.diag;
     diag.step(k);
@@ -175,11 +183,11 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     diag.intro(d.intro);
     diag.flags(static_cast<uint16_t>((d.virtual_saturated ? 1 : 0) | (d.zeta1_saturated ? 2 : 0) |
                                      (d.zeta2_saturated ? 4 : 0) | (d.guidance_floored ? 8 : 0)));
-    diag_writer->write(&diag);
+    dds::write(diag_writer, diag, *log);
   }
 
   /// Neighbour errors for step k: lockstep requires each one; real time takes the newest <= k.
-  /// Caller holds the mutex.  Returns false while something is missing.
+  /// Returns false while something is missing.
   bool gather(std::int64_t k, bool lockstep) {
     gathered.clear();
     for (size_t j = 0; j < neighbours.size(); ++j) {
@@ -202,7 +210,6 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     using namespace std::chrono;
     const bool lockstep = !s.dds.realtime;
     publish_status(msg::AgentPhase::AGENT_STARTING);
-    publish_error();  // step 0, TRANSIENT_LOCAL: late-matching neighbours still receive it
 
     // Matching is polled: it may complete before any listener could report it.
     const auto ready_deadline = Clock::now() + duration<double>(s.dds.ready_timeout);
@@ -212,37 +219,32 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         publish_status(msg::AgentPhase::AGENT_FAILED);
         return 4;
       }
-      std::this_thread::sleep_for(milliseconds(5));
+      wait_and_drain();
     }
     if (stop) return 130;
+    publish_error();  // step 0: every out-neighbour is matched, so none misses it
     publish_status(msg::AgentPhase::AGENT_READY);
     log->info("ready: {} in-neighbour(s), transport {}", neighbours.size(), participant.profile());
 
     auto last_status = Clock::now();
     while (!stop) {
-      msg::UavState st;
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        const auto deadline = Clock::now() + duration<double>(s.dds.step_timeout);
-        while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
-          if (cv.wait_until(lock, deadline) == std::cv_status::timeout && states.empty()) {
-            log->error("no state for step {} from the plant within {:.1f} s", controller.next_step(),
-                       s.dds.step_timeout);
-            lock.unlock();
-            publish_status(msg::AgentPhase::AGENT_FAILED);
-            return 4;
-          }
-        }
-        if (stop) break;
-        if (states.empty()) {
-          log->error("the plant failed; stopping");
-          lock.unlock();
+      const auto state_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
+      while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
+        if (Clock::now() > state_deadline) {
+          log->error("no state for step {} from the plant within {:.1f} s", controller.next_step(), s.dds.step_timeout);
           publish_status(msg::AgentPhase::AGENT_FAILED);
-          return 1;
+          return 4;
         }
-        st = states.front();
-        states.pop_front();
+        wait_and_drain();
       }
+      if (stop) break;
+      if (states.empty()) {
+        log->error("the plant failed; stopping");
+        publish_status(msg::AgentPhase::AGENT_FAILED);
+        return 1;
+      }
+      const msg::UavState st = states.front();
+      states.pop_front();
       if (st.final_step()) {
         publish_status(msg::AgentPhase::AGENT_DONE);
         log->info("done: {} steps, {} rejected input(s)", steps, invalid_inputs);
@@ -255,17 +257,25 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         log->warn("rejected a state sample (uav {}, step {}, expected step {})", st.uav_id(), k, controller.next_step());
         continue;
       }
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        const auto deadline = Clock::now() + duration<double>(s.dds.step_timeout);
-        while (!gather(k, lockstep) && !stop) {
-          if (cv.wait_until(lock, deadline) == std::cv_status::timeout && !gather(k, lockstep)) {
-            log->error("step {}: no virtual error from every in-neighbour within {:.1f} s", k, s.dds.step_timeout);
-            lock.unlock();
-            publish_status(msg::AgentPhase::AGENT_FAILED);
-            return 4;
+      const auto error_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
+      while (!gather(k, lockstep) && !stop) {
+        if (Clock::now() > error_deadline) {
+          std::ostringstream why;
+          for (size_t j = 0; j < neighbours.size(); ++j) {
+            fdds::SampleLostStatus lost;
+            fdds::SampleRejectedStatus rejected;
+            error_readers[j]->get_sample_lost_status(lost);
+            error_readers[j]->get_sample_rejected_status(rejected);
+            why << " UAV " << neighbours[j].index + 1 << ": holds steps";
+            for (const auto& [step, e] : errors[j]) why << " " << step;
+            why << ", DDS lost " << lost.total_count << ", rejected " << rejected.total_count << ";";
           }
+          log->error("step {}: no virtual error from every in-neighbour within {:.1f} s:{}", k, s.dds.step_timeout,
+                     why.str());
+          publish_status(msg::AgentPhase::AGENT_FAILED);
+          return 4;
         }
+        wait_and_drain();
       }
       if (stop) break;
       UavState measured;
@@ -295,6 +305,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   dds::Participant participant;
   UavController controller;
   std::vector<InNeighbour> neighbours;
+  int out_degree = 0;  ///< UAVs that receive from this one
 
   fdds::DataReader* state_reader = nullptr;
   fdds::DataReader* plant_status_reader = nullptr;
@@ -304,8 +315,9 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   fdds::DataWriter* diag_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
 
-  std::mutex mutex;
+  std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
   std::condition_variable cv;
+  bool woken = false;
   std::deque<msg::UavState> states;
   std::vector<std::map<std::int64_t, VirtualError>> errors;  // per in-neighbour, by step
   msg::PlantPhase plant_phase = msg::PlantPhase::PLANT_WAITING;

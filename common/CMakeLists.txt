@@ -13,7 +13,7 @@ target_link_libraries(hfc_config PUBLIC hfc_scenario yaml-cpp PRIVATE hfc_warnin
 
 if(HFC_BUILD_DDS)
   # DDS participant and profile helpers: only the *_node adapters link this.
-  add_library(hfc_dds dds/participant.cpp)
+  add_library(hfc_dds dds/participant.cpp dds/register_types.cpp)
   target_link_libraries(hfc_dds PUBLIC hfc_idl hfc_scenario PRIVATE hfc_warnings)
 
   # Shared process plumbing (options, loading, logger, signals) of the DDS mains.

@@ -44,10 +44,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     telemetry_reader = participant.reader<PlantTelemetryPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
     diag_reader = participant.reader<AgentDiagnosticsPubSubType>(dds::kDiagnosticsTopic, dds::kRecordProfile);
     plant_status_reader = participant.reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
-    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) {
-      r->set_listener(this);
-      on_data_available(r);
-    }
+    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) r->set_listener(this);
   }
 
   ~Impl() override {
@@ -60,36 +57,35 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     return p;
   }
 
-  void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    if (reader == telemetry_reader) {
-      msg::PlantTelemetry m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data || static_cast<int>(m.uavs().size()) != n) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (m.step() < next_record) continue;
-        pending_for(m.step()).telemetry = m;
-      }
-    } else if (reader == diag_reader) {
-      msg::AgentDiagnostics m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const int i = m.uav_id() - 1;
-        std::lock_guard<std::mutex> lock(mutex);
-        if (i < 0 || i >= n || m.step() < next_record) continue;
-        Pending& p = pending_for(m.step());
-        if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
-        p.diag[static_cast<size_t>(i)] = m;
-      }
-    } else if (reader == plant_status_reader) {
-      msg::PlantStatus m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        plant = m;
-      }
+  // Listener (DDS threads): only wakes the main thread, which takes every sample itself.
+  void on_data_available(fdds::DataReader*) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      woken = true;
     }
-    cv.notify_all();
+    cv.notify_one();
+  }
+
+  void wait_and_drain() {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_for(lock, std::chrono::milliseconds(2), [this] { return woken; });
+      woken = false;
+    }
+    fdds::SampleInfo info;
+    for (msg::PlantTelemetry m; telemetry_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+      if (!info.valid_data || static_cast<int>(m.uavs().size()) != n || m.step() < next_record) continue;
+      pending_for(m.step()).telemetry = std::move(m);
+    }
+    for (msg::AgentDiagnostics m; diag_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+      const int i = m.uav_id() - 1;
+      if (!info.valid_data || i < 0 || i >= n || m.step() < next_record) continue;
+      Pending& p = pending_for(m.step());
+      if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
+      p.diag[static_cast<size_t>(i)] = m;
+    }
+    for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+      if (info.valid_data) plant = m;
   }
 
   /// Fills records from one complete step: the same fields hfc_sim's fill_record sets.
@@ -157,30 +153,24 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     std::string failure;
     std::uint64_t held = 0, misses = 0;
     while (true) {
-      std::unique_lock<std::mutex> lock(mutex);
-      cv.wait_for(lock, milliseconds(200));
+      wait_and_drain();
       // Record every complete step, in order.
       for (auto it = pending.find(next_record); it != pending.end() && it->second.telemetry && it->second.diag_count == n;
            it = pending.find(next_record)) {
-        const Pending p = std::move(it->second);
-        pending.erase(it);
-        lock.unlock();
         if (!first) first = Clock::now();
-        assemble(p);
+        assemble(it->second);
+        held = it->second.telemetry->held_commands();
+        misses = it->second.telemetry->deadline_misses();
+        pending.erase(it);
         const double t = static_cast<double>(next_record) * s.t_step;
         const StackedNorms& norms = recorder.record(next_record, t, records);
-        held = p.telemetry->held_commands();
-        misses = p.telemetry->deadline_misses();
-        lock.lock();
         ++next_record;
         const auto now = Clock::now();
         if (!opt.quiet && now - last_print > duration<double>(opt.print_period)) {
           const double rate = static_cast<double>(next_record - printed_at) / duration<double>(now - last_print).count();
           last_print = now;
           printed_at = next_record;
-          lock.unlock();
           print_line(t, norms, rate);
-          lock.lock();
         }
       }
       if (next_record >= total) break;
@@ -228,8 +218,9 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   fdds::DataReader* diag_reader = nullptr;
   fdds::DataReader* plant_status_reader = nullptr;
 
-  std::mutex mutex;
+  std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
   std::condition_variable cv;
+  bool woken = false;
   std::map<std::int64_t, Pending> pending;
   std::int64_t next_record = 0;
   std::optional<msg::PlantStatus> plant;

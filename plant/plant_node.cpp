@@ -15,6 +15,7 @@
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/topic_names.hpp"
+#include "common/dds/write.hpp"
 #include "idl/hfcPubSubTypes.h"
 #include "plant/swarm_plant.hpp"
 
@@ -49,10 +50,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       held[static_cast<size_t>(i)] = Vec4::Constant(a.mass * a.gravity / 4.0);
     }
     telemetry.uavs().resize(static_cast<size_t>(n));
-    for (fdds::DataReader* r : {command_reader, agent_status_reader}) {
-      r->set_listener(this);
-      on_data_available(r);
-    }
+    for (fdds::DataReader* r : {command_reader, agent_status_reader}) r->set_listener(this);
   }
 
   ~Impl() override {
@@ -60,30 +58,41 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     agent_status_reader->set_listener(nullptr);
   }
 
-  void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    if (reader == command_reader) {
-      msg::MotorCommand m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        const int i = m.uav_id() - 1;
-        if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
-          ++rejected;
-          continue;
-        }
-        commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
-      }
-    } else if (reader == agent_status_reader) {
-      msg::AgentStatus m;
-      while (reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex);
-        const int i = m.uav_id() - 1;
-        if (i >= 0 && i < n) agent_phase[static_cast<size_t>(i)] = static_cast<int>(m.phase());
-      }
+  // Listener (DDS threads): only wakes the main thread, which takes every sample itself.
+  void on_data_available(fdds::DataReader*) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      woken = true;
     }
-    cv.notify_all();
+    cv.notify_one();
+  }
+
+  /// Waits at most until `until` and at most 1 ms for a wake-up, then drains every reader.
+  void wait_and_drain(Clock::time_point until) {
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      cv.wait_until(lock, std::min(until, Clock::now() + std::chrono::milliseconds(1)), [this] { return woken; });
+      woken = false;
+    }
+    drain();
+  }
+
+  void drain() {
+    fdds::SampleInfo info;
+    for (msg::MotorCommand m; command_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+      if (!info.valid_data) continue;
+      const int i = m.uav_id() - 1;
+      if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
+        ++rejected;
+        continue;
+      }
+      commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
+    }
+    for (msg::AgentStatus m; agent_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+      if (!info.valid_data) continue;
+      const int i = m.uav_id() - 1;
+      if (i >= 0 && i < n) agent_phase[static_cast<size_t>(i)] = static_cast<int>(m.phase());
+    }
   }
 
   static int matched(fdds::DataWriter* w) {
@@ -100,11 +109,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   /// UAVs (1-based) not yet ready, with the reason; empty when everyone is.
   std::string not_ready() {
     std::ostringstream os;
-    std::vector<int> phases;
-    {
-      std::lock_guard<std::mutex> lock(mutex);
-      phases = agent_phase;
-    }
+    const std::vector<int>& phases = agent_phase;
     for (int i = 0; i < n; ++i) {
       const int p = phases[static_cast<size_t>(i)];
       if (p < 0)
@@ -127,7 +132,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     st.realtime(s.dds.realtime);
     st.rate_factor(s.dds.rate_factor);
     st.message(message.substr(0, 255));
-    status_writer->write(&st);
+    dds::write(status_writer, st, *log);
   }
 
   void publish_states(bool final_step) {
@@ -139,7 +144,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       state.uav_id(static_cast<uint16_t>(i + 1));
       dds::put<6>(state.x(), x.x);
       dds::put<6>(state.v(), x.v);
-      state_writers[static_cast<size_t>(i)]->write(&state);
+      dds::write(state_writers[static_cast<size_t>(i)], state, *log);
     }
   }
 
@@ -160,7 +165,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     telemetry.held_commands(held_count);
     telemetry.deadline_misses(deadline_misses);
     telemetry.step_rate(step_rate);
-    telemetry_writer->write(&telemetry);
+    dds::write(telemetry_writer, telemetry, *log);
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -176,7 +181,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         publish_status(msg::PlantPhase::PLANT_FAILED, "not ready:" + why);
         return 4;
       }
-      std::this_thread::sleep_for(milliseconds(5));
+      wait_and_drain(Clock::now() + milliseconds(5));
     }
     publish_status(msg::PlantPhase::PLANT_RUNNING);
     log->info("all {} agents ready; {} for {} steps ({})", n, lockstep ? "lockstep" : "real time", total,
@@ -188,24 +193,18 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     std::int64_t rate_steps = 0;
     std::vector<msg::UavMode> modes(static_cast<size_t>(n), msg::UavMode::UAV_FLYING);
     for (std::int64_t k = 0; k < total; ++k) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        current_step = k;
-      }
+      current_step = k;
       publish_states(false);
       // Collect every command for step k.
-      const auto deadline = lockstep ? Clock::now() + duration<double>(s.dds.step_timeout)
+      const Clock::time_point deadline = lockstep ? Clock::now() + duration_cast<Clock::duration>(duration<double>(s.dds.step_timeout))
                                      : t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1));
       {
-        std::unique_lock<std::mutex> lock(mutex);
         auto all_in = [&] {
           for (const auto& c : commands)
             if (!c.count(k)) return false;
           return true;
         };
-        while (!all_in() && !stop) {
-          if (cv.wait_until(lock, deadline) == std::cv_status::timeout && !all_in()) break;
-        }
+        while (!all_in() && !stop && Clock::now() < deadline) wait_and_drain(deadline);
         if (stop) return 130;
         std::ostringstream late;
         for (int i = 0; i < n; ++i) {
@@ -225,7 +224,6 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         if (!late.str().empty()) {
           if (lockstep) {
             log->error("step {}: no command within {:.1f} s from UAV(s){}", k, s.dds.step_timeout, late.str());
-            lock.unlock();
             publish_status(msg::PlantPhase::PLANT_FAILED, "lost UAV(s)" + late.str());
             return 4;
           }
@@ -258,13 +256,10 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     const auto linger = Clock::now() + seconds(2);
     while (Clock::now() < linger && !stop) {
       bool all_done = true;
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        for (int p : agent_phase)
-          if (p != static_cast<int>(msg::AgentPhase::AGENT_DONE)) all_done = false;
-      }
+      for (int p : agent_phase)
+        if (p != static_cast<int>(msg::AgentPhase::AGENT_DONE)) all_done = false;
       if (all_done) break;
-      std::this_thread::sleep_for(milliseconds(5));
+      wait_and_drain(Clock::now() + milliseconds(5));
     }
     return 0;
   }
@@ -282,8 +277,9 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   fdds::DataReader* command_reader = nullptr;
   fdds::DataReader* agent_status_reader = nullptr;
 
-  std::mutex mutex;
+  std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
   std::condition_variable cv;
+  bool woken = false;
   std::vector<std::map<std::int64_t, Vec4>> commands;  // per UAV, by step
   std::vector<int> agent_phase;                         // msg::AgentPhase, -1 before any status
   std::int64_t current_step = 0;

@@ -9,6 +9,8 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "common/dds/register_types.hpp"
+
 namespace hfc::dds {
 namespace {
 
@@ -39,6 +41,10 @@ std::string loopback_problem(const fdds::DomainParticipantQos& qos) {
 }  // namespace
 
 void load_profiles(const DdsConfig& cfg) {
+  // Type objects first, once, before any participant exists: discovery threads otherwise build them
+  // concurrently from remote endpoints' type information, which crashes Fast DDS 2.9's TypeObjectFactory.
+  static std::once_flag types_once;
+  std::call_once(types_once, [] { register_type_objects(); });
   static std::once_flag once;
   std::string error;
   std::call_once(once, [&] {
