@@ -22,6 +22,11 @@ add_library(hfc_warnings INTERFACE)
 target_compile_options(hfc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
 target_link_libraries(hfc_warnings INTERFACE hfc_cxx_standard)
 
+# Every program lands in build/bin, so hfc_launch finds its siblings next to itself.
+function(hfc_program target)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endfunction()
+
 # Data flow: config -> plant -> agents -> plant, with the monitor observing.
 if(HFC_BUILD_DDS)
   add_subdirectory(idl)
@@ -31,6 +36,7 @@ add_subdirectory(plant)
 add_subdirectory(agents)
 add_subdirectory(monitor)
 add_subdirectory(sim)
+add_subdirectory(launch)
 add_subdirectory(bench)
 
 if(HFC_BUILD_TESTS)

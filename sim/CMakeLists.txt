@@ -4,3 +4,4 @@ target_link_libraries(hfc_simulation PUBLIC hfc_swarm_plant hfc_agents_core hfc_
 
 add_executable(hfc_sim main.cpp)
 target_link_libraries(hfc_sim PRIVATE hfc_simulation hfc_config hfc_recorder spdlog::spdlog CLI11::CLI11 hfc_warnings)
+hfc_program(hfc_sim)

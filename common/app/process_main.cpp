@@ -1,6 +1,7 @@
 #include "common/app/process_main.hpp"
 
 #include <csignal>
+#include <cstdlib>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -38,7 +39,9 @@ std::optional<Scenario> load(const CommonOptions& o, spdlog::logger& log) {
 
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name) {
   auto log = spdlog::stderr_color_mt(name);
-  log->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  // Under hfc_launch every line already starts with the process name.
+  const char* launched = std::getenv("HFC_LAUNCHED");
+  log->set_pattern(launched && *launched ? "[%H:%M:%S.%e] [%^%l%$] %v" : "[%H:%M:%S.%e] [%n] [%^%l%$] %v");
   return log;
 }
 

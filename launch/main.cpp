@@ -1,0 +1,202 @@
+// hfc_launch: starts the plant, one agent per UAV and the monitor as separate processes, prefixes each
+// child's output with its name, forwards Ctrl-C, reaps every child and exits non-zero naming the one
+// that failed.  `--only plant,monitor` leaves the agents to be started by hand (hfc_agent --uav N).
+#include <poll.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "common/app/process_main.hpp"
+#include "launch/child_process.hpp"
+#include "launch/shm_janitor.hpp"
+
+namespace {
+
+volatile sig_atomic_t g_signal = 0;
+void on_signal(int sig) { g_signal = sig; }
+
+std::filesystem::path own_dir() { return std::filesystem::read_symlink("/proc/self/exe").parent_path(); }
+
+const char* exit_meaning(int code) {
+  switch (code) {
+    case 0: return "ok";
+    case 1: return "failure";
+    case 2: return "bad configuration";
+    case 3: return "diverged";
+    case 4: return "timeout";
+    case 127: return "cannot execute";
+    case 130: return "interrupted";
+    case 137: return "killed";
+    case 139: return "segmentation fault";
+    default: return code > 128 ? "signal" : "error";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hfc_launch: runs the multi-process DDS swarm (plant, one agent per UAV, monitor)"};
+  hfc::app::CommonOptions common;
+  hfc::app::add_common_options(app, common);
+  std::string out = "runs/launch";
+  std::string only;
+  bool no_monitor = false, quiet = false;
+  app.add_option("--out", out, "the monitor's output directory")->capture_default_str();
+  app.add_option("--only", only,
+                 "start only these, comma-separated: plant, monitor, agents, or UAV ids (e.g. plant,monitor or 1,2)");
+  app.add_flag("--no-monitor", no_monitor, "run without a monitor (plant and agents do not wait for one)");
+  app.add_flag("--quiet", quiet, "pass --quiet to the monitor");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? hfc::app::kOk : hfc::app::kBadConfig;
+  }
+  auto log = hfc::app::make_logger("launch");
+  const auto scenario = hfc::app::load(common, *log);
+  if (!scenario) return hfc::app::kBadConfig;
+
+  // Which processes to start.
+  bool want_plant = true, want_monitor = !no_monitor;
+  std::set<int> agents;
+  for (int i = 1; i <= scenario->size(); ++i) agents.insert(i);
+  if (!only.empty()) {
+    want_plant = want_monitor = false;
+    agents.clear();
+    std::stringstream ss(only);
+    for (std::string item; std::getline(ss, item, ',');) {
+      if (item == "plant") {
+        want_plant = true;
+      } else if (item == "monitor") {
+        want_monitor = !no_monitor;
+      } else if (item == "agents") {
+        for (int i = 1; i <= scenario->size(); ++i) agents.insert(i);
+      } else {
+        try {
+          const int id = std::stoi(item);
+          if (id < 1 || id > scenario->size()) throw std::out_of_range(item);
+          agents.insert(id);
+        } catch (const std::exception&) {
+          log->error("--only: '{}' is not plant, monitor, agents or a UAV id in 1..{}", item, scenario->size());
+          return hfc::app::kBadConfig;
+        }
+      }
+    }
+  }
+
+  // The same options for every child.
+  std::vector<std::string> shared{"--config", common.config, "--domain", std::to_string(scenario->dds.domain),
+                                  "--transport", scenario->dds.transport};
+  if (common.duration) shared.insert(shared.end(), {"--duration", std::to_string(*common.duration)});
+  if (common.realtime) shared.push_back("--realtime");
+  if (common.rate_factor) shared.insert(shared.end(), {"--rate-factor", std::to_string(*common.rate_factor)});
+  if (no_monitor) shared.push_back("--no-monitor");
+  const auto bin = own_dir();
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  setenv("HFC_LAUNCHED", "1", 1);
+  const hfc::launch::ShmJanitor janitor;
+  std::vector<std::unique_ptr<hfc::launch::ChildProcess>> children;
+  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+    std::vector<std::string> args{(bin / exe).string()};
+    args.insert(args.end(), shared.begin(), shared.end());
+    args.insert(args.end(), extra.begin(), extra.end());
+    children.push_back(std::make_unique<hfc::launch::ChildProcess>(name, args));
+    log->info("started {} (pid {})", name, children.back()->pid());
+  };
+  try {
+    if (want_monitor) {
+      std::vector<std::string> extra{"--out", out};
+      if (quiet) extra.push_back("--quiet");
+      start("monitor", "hfc_monitor", extra);
+    }
+    for (int id : agents) start("agent-" + std::to_string(id), "hfc_agent", {"--uav", std::to_string(id)});
+    if (want_plant) start("plant", "hfc_plant", {});
+  } catch (const std::exception& e) {
+    log->error("{}", e.what());
+    for (auto& c : children) c->signal(SIGTERM);
+  }
+  log->info("started {} process(es) on domain {} ({}){}", children.size(), scenario->dds.domain, scenario->dds.transport,
+            only.empty() ? "" : "; start the others by hand");
+
+  size_t width = 0;
+  for (auto& c : children) width = std::max(width, c->name().size());
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> stopping_since;
+  std::optional<Clock::time_point> plant_failed_at;
+  while (true) {
+    std::vector<pollfd> fds;
+    std::vector<hfc::launch::ChildProcess*> owners;
+    for (auto& c : children)
+      for (int fd : {c->stdout_fd(), c->stderr_fd()})
+        if (fd >= 0) {
+          fds.push_back({fd, POLLIN, 0});
+          owners.push_back(c.get());
+        }
+    if (!fds.empty()) poll(fds.data(), fds.size(), 100);
+    for (size_t k = 0; k < fds.size(); ++k) {
+      if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      auto* c = owners[k];
+      const bool is_err = fds[k].fd == c->stderr_fd();
+      for (const auto& line : c->read_lines(fds[k].fd))
+        std::fprintf(is_err ? stderr : stdout, "[%-*s] %s\n", static_cast<int>(width), c->name().c_str(), line.c_str());
+      std::fflush(is_err ? stderr : stdout);
+    }
+    bool all_done = true;
+    for (auto& c : children) {
+      if (!c->poll_exit()) all_done = false;
+      if (!c->running() && c->name() == "plant" && c->exit_code() != 0 && !plant_failed_at) plant_failed_at = Clock::now();
+    }
+    // Done when every child has exited and its pipes reached EOF.
+    if (all_done && std::none_of(children.begin(), children.end(), [](auto& c) { return c->output_open(); })) break;
+    // Ctrl-C / SIGTERM: forward to every child, then kill what is left after a grace time.
+    if (g_signal && !stopping_since) {
+      stopping_since = Clock::now();
+      log->warn("stopping: forwarding SIGTERM to every child");
+      for (auto& c : children) c->signal(SIGTERM);
+    }
+    // If the plant failed, the others cannot finish: stop them after a short grace time.
+    if (plant_failed_at && !stopping_since && Clock::now() - *plant_failed_at > std::chrono::seconds(3)) {
+      stopping_since = Clock::now();
+      for (auto& c : children) c->signal(SIGTERM);
+    }
+    if (stopping_since && Clock::now() - *stopping_since > std::chrono::seconds(5)) {
+      for (auto& c : children)
+        if (c->running()) {
+          log->warn("{} (pid {}) did not stop; killing it", c->name(), c->pid());
+          c->signal(SIGKILL);
+        }
+      stopping_since = Clock::now() + std::chrono::hours(1);  // kill once
+    }
+  }
+
+  const int removed = janitor.clean();
+  if (removed > 0) log->info("removed {} orphaned shared-memory segment(s)", removed);
+
+  // Exit: 0 if every child succeeded; else the plant's code, or the first failure's; always name them.
+  int code = 0;
+  for (auto& c : children) {
+    if (c->exit_code() == 0) continue;
+    if (g_signal && c->exit_code() == hfc::app::kInterrupted) continue;  // what Ctrl-C asked for
+    log->error("{} exited with code {} ({})", c->name(), c->exit_code(), exit_meaning(c->exit_code()));
+    if (code == 0 || c->name() == "plant") code = c->exit_code();
+  }
+  if (g_signal) {
+    log->info("stopped; every child reaped");
+    return hfc::app::kInterrupted;
+  }
+  return code;
+}
