@@ -108,6 +108,13 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
           continue;
         }
         errors[j][m.step()] = VirtualError{dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
+        // The repeated previous step fills a gap left by a lost sample (and is identical otherwise).
+        if (m.has_previous() && dds::all_finite(m.previous_delta_x_bar()) && dds::all_finite(m.previous_delta_v_bar()) &&
+            !errors[j].count(m.step() - 1) && m.step() - 1 >= controller.next_step()) {
+          errors[j][m.step() - 1] =
+              VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
+          ++recovered_errors;
+        }
       }
     }
   }
@@ -150,9 +157,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
 
   void publish_error() {
     const VirtualError e = controller.virtual_error();
+    const bool continues = error_sample.step() + 1 == controller.next_step() && published_error;
+    error_sample.has_previous(continues);
+    error_sample.previous_delta_x_bar(error_sample.delta_x_bar());
+    error_sample.previous_delta_v_bar(error_sample.delta_v_bar());
     error_sample.step(controller.next_step());
     dds::put<3>(error_sample.delta_x_bar(), e.delta_x_bar);
     dds::put<3>(error_sample.delta_v_bar(), e.delta_v_bar);
+    published_error = true;
     dds::write(error_writer, error_sample, *log);
   }
 
@@ -247,7 +259,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       states.pop_front();
       if (st.final_step()) {
         publish_status(msg::AgentPhase::AGENT_DONE);
-        log->info("done: {} steps, {} rejected input(s)", steps, invalid_inputs);
+        log->info("done: {} steps, {} rejected input(s), {} virtual error(s) recovered from the next sample", steps,
+                  invalid_inputs, recovered_errors);
         return 0;
       }
       const std::int64_t k = st.step();
@@ -268,7 +281,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
             error_readers[j]->get_sample_rejected_status(rejected);
             why << " UAV " << neighbours[j].index + 1 << ": holds steps";
             for (const auto& [step, e] : errors[j]) why << " " << step;
-            why << ", DDS lost " << lost.total_count << ", rejected " << rejected.total_count << ";";
+            why << ", DDS lost " << lost.total_count << ", rejected " << rejected.total_count << " (last reason "
+                << static_cast<int>(rejected.last_reason) << ");";
           }
           log->error("step {}: no virtual error from every in-neighbour within {:.1f} s:{}", k, s.dds.step_timeout,
                      why.str());
@@ -324,6 +338,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   std::vector<NeighbourError> gathered;
   std::uint64_t steps = 0;
   std::uint64_t invalid_inputs = 0;
+  std::uint64_t recovered_errors = 0;
+  bool published_error = false;
 
   msg::MotorCommand command;
   msg::AgentDiagnostics diag;

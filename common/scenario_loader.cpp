@@ -86,6 +86,13 @@ YAML::Node load_with_bases(const std::string& yaml_text, const std::string& sour
     throw ConfigError(p.messages());
   }
   if (!root || root.IsNull()) throw ConfigError({source + ":(top level): file is empty"});
+  // A relative dds.profiles is relative to the file that says it, whichever file extends it.
+  if (root.IsMap() && root["dds"] && root["dds"].IsMap() && root["dds"]["profiles"] &&
+      root["dds"]["profiles"].IsScalar()) {
+    const std::filesystem::path p(root["dds"]["profiles"].Scalar());
+    if (p.is_relative())
+      root["dds"]["profiles"] = (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
+  }
   if (!root.IsMap() || !root["extends"]) return root;
   const YAML::Node ext = root["extends"];
   if (!ext.IsScalar()) throw ConfigError({source + ":extends: must be a file name"});

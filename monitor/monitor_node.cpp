@@ -152,8 +152,14 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     int code = 0;
     std::string failure;
     std::uint64_t held = 0, misses = 0;
+    auto progress_at = Clock::now();
+    std::int64_t progress_step = -1;
     while (true) {
       wait_and_drain();
+      if (next_record != progress_step) {
+        progress_step = next_record;
+        progress_at = Clock::now();
+      }
       // Record every complete step, in order.
       for (auto it = pending.find(next_record); it != pending.end() && it->second.telemetry && it->second.diag_count == n;
            it = pending.find(next_record)) {
@@ -174,6 +180,16 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         }
       }
       if (next_record >= total) break;
+      // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 2 x step_timeout.
+      const double idle = duration<double>(Clock::now() - progress_at).count();
+      const bool plant_waiting = plant && plant->phase() == msg::PlantPhase::PLANT_WAITING;
+      const double limit = first ? 2.0 * s.dds.step_timeout : (plant_waiting ? 4.0 : 2.0) * s.dds.ready_timeout;
+      if (idle > limit) {
+        code = 4;
+        failure = first ? "no new step for " + std::to_string(static_cast<int>(idle)) + " s"
+                        : "no run started within " + std::to_string(static_cast<int>(idle)) + " s";
+        break;
+      }
       if (stop) {
         code = 130;
         failure = "interrupted";

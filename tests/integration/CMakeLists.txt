@@ -6,3 +6,21 @@ gtest_discover_tests(hfc_paper_scenario_test PROPERTIES LABELS integration TIMEO
 # hfc_sim as a user runs it: files, exit codes, messages.
 add_test(NAME hfc_sim_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hfc_sim_cli_test.sh $<TARGET_FILE:hfc_sim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(hfc_sim_cli PROPERTIES LABELS integration TIMEOUT 120)
+
+# The multi-process DDS swarm, end to end: each test on its own DDS domain, in a private /dev/shm.
+if(HFC_BUILD_DDS)
+  set(HFC_SWARM_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/swarm_test.py ${PROJECT_BINARY_DIR}/bin)
+  function(hfc_swarm_test name domain timeout)
+    add_test(NAME dds_${name} COMMAND ${HFC_SWARM_TEST} ${domain} ${ARGN})
+    set_tests_properties(dds_${name} PROPERTIES LABELS "integration;dds" TIMEOUT ${timeout} RUN_SERIAL TRUE)
+  endfunction()
+  hfc_swarm_test(equality_shm 101 900 equality shm)
+  hfc_swarm_test(equality_udp 102 900 equality udp)
+  hfc_swarm_test(missing_agent 103 120 missing_agent)
+  hfc_swarm_test(ctrl_c 104 120 ctrl_c)
+  hfc_swarm_test(sockets_udp 105 120 sockets udp)
+  hfc_swarm_test(sockets_shm 106 120 sockets shm)
+  hfc_swarm_test(realtime 107 180 realtime)
+  hfc_swarm_test(manual_agent 108 180 manual_agent)
+  hfc_swarm_test(paper120 109 2400 paper120)
+endif()

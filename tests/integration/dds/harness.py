@@ -1,0 +1,172 @@
+"""Process harness for the DDS integration tests (stdlib only; run with /usr/bin/python3).
+
+- Every process a test starts is tracked by PID and ended by PID (SIGTERM, then SIGKILL) in teardown,
+  even when the test fails.
+- As root, the test re-executes itself in a private mount namespace with a fresh tmpfs on /dev/shm,
+  so Fast DDS segments can never outlive the test or touch anyone else's.  Without root it falls back
+  to removing only the segments that appeared during the test and that no process maps.
+"""
+import csv
+import json
+import math
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+
+
+def private_shm():
+    """Call first: re-executes under `unshare --mount` as root and mounts a private /dev/shm."""
+    if os.environ.get("HFC_PRIVATE_SHM") == "1":
+        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", "/dev/shm"], check=True)
+        return True
+    if os.geteuid() == 0 and shutil.which("unshare"):
+        env = dict(os.environ, HFC_PRIVATE_SHM="1")
+        probe = subprocess.run(["unshare", "--mount", "true"], capture_output=True)
+        if probe.returncode == 0:
+            os.execvpe("unshare", ["unshare", "--mount", "--propagation", "private", sys.executable] + sys.argv, env)
+    print("note: cannot make a private /dev/shm (not root); cleaning this test's own segments instead")
+    return False
+
+
+def shm_segments():
+    try:
+        return {n for n in os.listdir("/dev/shm") if n.startswith(("fastrtps_", "sem.fastrtps_"))}
+    except FileNotFoundError:
+        return set()
+
+
+class Fail(Exception):
+    pass
+
+
+def check(cond, message):
+    if not cond:
+        raise Fail(message)
+
+
+class Procs:
+    """Context manager owning every process a test starts."""
+
+    def __init__(self):
+        self.procs = []
+        self.shm_before = shm_segments()
+
+    def start(self, name, args, log_dir, env=None):
+        out = open(os.path.join(log_dir, name + ".log"), "w")
+        p = subprocess.Popen(args, stdout=out, stderr=subprocess.STDOUT, env=env)
+        p.hfc_name, p.hfc_log = name, out.name
+        self.procs.append(p)
+        return p
+
+    def wait_all(self, timeout):
+        end = time.time() + timeout
+        for p in self.procs:
+            left = max(0.1, end - time.time())
+            try:
+                p.wait(left)
+            except subprocess.TimeoutExpired:
+                raise Fail("%s (pid %d) still running after %.0f s; log:\n%s" % (p.hfc_name, p.pid, timeout, tail(p.hfc_log)))
+        return {p.hfc_name: p.returncode for p in self.procs}
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        for p in self.procs:
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        deadline = time.time() + 5
+        for p in self.procs:
+            try:
+                p.wait(max(0.1, deadline - time.time()))
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
+        if os.environ.get("HFC_PRIVATE_SHM") != "1":
+            maps = mapped_shm()
+            for n in shm_segments() - self.shm_before:
+                base = n[:-3] if n.endswith(("_el", "_sl")) else n
+                if n not in maps and base not in maps:
+                    try:
+                        os.remove(os.path.join("/dev/shm", n))
+                    except OSError:
+                        pass
+        return False
+
+
+def mapped_shm():
+    names = set()
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            with open("/proc/%s/maps" % pid) as f:
+                for line in f:
+                    i = line.find("/dev/shm/")
+                    if i >= 0:
+                        names.add(line[i + 9:].split()[0])
+        except OSError:
+            pass
+    return names
+
+
+def tail(path, n=25):
+    try:
+        with open(path) as f:
+            return "".join(f.readlines()[-n:])
+    except OSError:
+        return "(no log)"
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], [[float(x) for x in r] for r in rows[1:]]
+
+
+def compare_runs(a_dir, b_dir, tol=1e-9):
+    """Every column of timeseries.csv within tol (relative, absolute below 1), and the summary's figures."""
+    ha, ra = read_csv(os.path.join(a_dir, "timeseries.csv"))
+    hb, rb = read_csv(os.path.join(b_dir, "timeseries.csv"))
+    check(ha == hb, "timeseries.csv headers differ")
+    check(len(ra) == len(rb), "timeseries.csv has %d rows against %d" % (len(rb), len(ra)))
+    worst, where = 0.0, None
+    for i, (x, y) in enumerate(zip(ra, rb)):
+        for j, (u, v) in enumerate(zip(x, y)):
+            d = abs(u - v) / max(1.0, abs(u))
+            if d > worst:
+                worst, where = d, (i, ha[j], u, v)
+    check(worst <= tol, "timeseries.csv differs by %.3g (row, column, a, b) = %s" % (worst, where))
+    sa = json.load(open(os.path.join(a_dir, "summary.json")))
+    sb = json.load(open(os.path.join(b_dir, "summary.json")))
+    for key in ["steps", "max_roll_deg", "max_pitch_deg", "settle_time_s", "tv_tau_0_4s", "tv_thrust_0_4s",
+                "tv_tau_last_window", "tv_thrust_last_window", "motor_force_min", "motor_force_max", "diverged"]:
+        check(close(sa[key], sb[key], tol), "summary.json %s: %s against %s" % (key, sa[key], sb[key]))
+    for key, value in sa["bounds"].items():
+        check(close(value, sb["bounds"][key], tol), "summary.json bounds.%s: %s against %s" % (key, value, sb["bounds"][key]))
+    return worst, len(ra)
+
+
+def close(a, b, tol):
+    if isinstance(a, dict):
+        return a.keys() == b.keys() and all(close(a[k], b[k], tol) for k in a)
+    if a is None or b is None or isinstance(a, bool):
+        return a == b
+    return abs(a - b) <= tol * max(1.0, abs(a))
+
+
+def run_test(fn, *args):
+    """Runs one test function and turns the outcome into an exit code for ctest."""
+    t0 = time.time()
+    try:
+        fn(*args)
+    except Fail as e:
+        print("FAIL: %s" % e)
+        return 1
+    print("PASS (%.1f s)" % (time.time() - t0))
+    return 0

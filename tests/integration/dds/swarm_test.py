@@ -1,0 +1,209 @@
+#!/usr/bin/python3
+"""The multi-process DDS swarm, end to end.
+
+usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
+  equality shm|udp   20 s lockstep over DDS equals hfc_sim to 1e-9 in every column
+  paper120           a full 120 s lockstep run meets the paper's bounds
+  missing_agent      start-up with UAV 6 missing fails within the ready timeout, naming UAV 6
+  ctrl_c             SIGINT to hfc_launch leaves no process and no shared-memory segment
+  sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
+  realtime           --realtime paces to wall time and reports deadline misses
+  manual_agent       --only plant,monitor plus agents started by hand, as a user would
+"""
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import harness
+from harness import check, Fail
+
+PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+
+
+def overlay(tmp, body, name="scenario.yaml"):
+    path = os.path.join(tmp, name)
+    with open(path, "w") as f:
+        f.write("extends: %s\n%s" % (PAPER, body))
+    return path
+
+
+def launch(procs, bin_dir, tmp, domain, args, name="launch"):
+    return procs.start(name, [os.path.join(bin_dir, "hfc_launch"), "--domain", str(domain)] + args, tmp)
+
+
+def equality(bin_dir, domain, transport):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "20", "--transport", transport,
+                                             "--out", os.path.join(tmp, "dds"), "--quiet"])
+        codes = procs.wait_all(600)
+        check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), os.path.join(tmp, "dds"))
+        summary = json.load(open(os.path.join(tmp, "dds", "summary.json")))
+        check(summary["runner"] == "dds-lockstep", "runner %s" % summary["runner"])
+        print("%s: %d rows equal to hfc_sim, max relative difference %.3g" % (transport, rows, worst))
+
+
+def paper120(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--out", os.path.join(tmp, "dds"), "--quiet"])
+        codes = procs.wait_all(1800)
+        check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        s = json.load(open(os.path.join(tmp, "dds", "summary.json")))
+        claims = {"x_tilde": 2e-3, "s_tilde": 2e-3, "w_tilde": 2e-3, "delta_x_a": 4e-4, "delta_x_p": 7e-4,
+                  "s_a": 3e-4, "s_p": 1.5e-3}
+        check(s["steps"] == 120000 and not s["diverged"], "steps %s diverged %s" % (s["steps"], s["diverged"]))
+        for key, bound in claims.items():
+            check(s["bounds"][key] < bound, "%s = %.3g, paper claims < %.3g" % (key, s["bounds"][key], bound))
+        check(s["max_roll_deg"] < 30 and s["max_pitch_deg"] < 30, "angles %s %s" % (s["max_roll_deg"], s["max_pitch_deg"]))
+        check(s["settle_time_s"]["0.01"] is not None and s["settle_time_s"]["0.01"] <= 60, "settle %s" % s["settle_time_s"])
+        print("120 s over DDS: bounds %s, %.0f steps/s" % (s["bounds"], s["steps"] / s["wall_time_s"]))
+
+
+def missing_agent(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        cfg = overlay(tmp, "dds: {ready_timeout: 4.0}\n")
+        t0 = time.time()
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--only", "plant,monitor,1,2,3,4,5", "--duration", "5",
+                                             "--out", os.path.join(tmp, "dds"), "--quiet"])
+        codes = procs.wait_all(60)
+        elapsed = time.time() - t0
+        log = open(os.path.join(tmp, "launch.log")).read()
+        check(codes["launch"] == 4, "hfc_launch exited %s, expected 4 (timeout):\n%s" % (codes["launch"], log[-3000:]))
+        check(re.search(r"not ready after 4 s:.*UAV 6 \(no agent\)", log), "the plant must name UAV 6:\n" + log[-3000:])
+        check("UAV 1 (" not in log.split("not ready after")[1].split("\n")[0], "only UAV 6 is missing:\n" + log[-2000:])
+        check(re.search(r"plant exited with code 4 \(timeout\)", log), "hfc_launch must name the plant:\n" + log[-2000:])
+        check(elapsed < 4 + 20, "took %.1f s" % elapsed)
+        print("missing UAV 6 reported after %.1f s" % elapsed)
+
+
+def pids_in(log):
+    return [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", log)]
+
+
+def ctrl_c(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        before = harness.shm_segments()
+        p = launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "60", "--out", os.path.join(tmp, "dds")])
+        log_path = os.path.join(tmp, "launch.log")
+        deadline = time.time() + 30
+        while time.time() < deadline and "steps/s" not in open(log_path).read():
+            time.sleep(0.2)
+        check("steps/s" in open(log_path).read(), "the swarm never ran:\n" + harness.tail(log_path))
+        during = harness.shm_segments() - before
+        p.send_signal(signal.SIGINT)
+        t0 = time.time()
+        codes = procs.wait_all(20)
+        log = open(log_path).read()
+        check(codes["launch"] == 130, "hfc_launch exited %s after SIGINT, expected 130" % codes["launch"])
+        children = pids_in(log)
+        check(len(children) == 8, "expected 8 children, log names %d" % len(children))
+        alive = [pid for pid in children if os.path.exists("/proc/%d" % pid)]
+        check(not alive, "children still running: %s" % alive)
+        left = harness.shm_segments() - before
+        check(not left, "shared-memory segments left: %s" % sorted(left))
+        print("stopped in %.1f s; %d children reaped; %d segments during the run, 0 after" %
+              (time.time() - t0, len(children), len(during)))
+
+
+def sockets_of(pid):
+    inodes = set()
+    try:
+        for fd in os.listdir("/proc/%d/fd" % pid):
+            try:
+                target = os.readlink("/proc/%d/fd/%s" % (pid, fd))
+            except OSError:
+                continue
+            m = re.match(r"socket:\[(\d+)\]", target)
+            if m:
+                inodes.add(m.group(1))
+    except OSError:
+        pass
+    return inodes
+
+
+def bound_addresses(inodes):
+    """(protocol, local address) of every inet socket with one of these inodes, from /proc/net."""
+    found = []
+    for proto in ["udp", "udp6", "tcp", "tcp6", "raw", "raw6"]:
+        try:
+            lines = open("/proc/net/" + proto).read().splitlines()[1:]
+        except OSError:
+            continue
+        for line in lines:
+            cols = line.split()
+            if cols[9] in inodes:
+                found.append((proto, cols[1]))
+    return found
+
+
+def sockets(bin_dir, domain, transport):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "30", "--transport", transport,
+                                             "--out", os.path.join(tmp, "dds"), "--quiet"])
+        log_path = os.path.join(tmp, "launch.log")
+        deadline = time.time() + 40
+        while time.time() < deadline and "all 6 agents ready" not in open(log_path).read():
+            time.sleep(0.2)
+        check("all 6 agents ready" in open(log_path).read(), "the swarm never started:\n" + harness.tail(log_path))
+        children = pids_in(open(log_path).read())
+        inodes = set()
+        for pid in children:
+            inodes |= sockets_of(pid)
+        addrs = bound_addresses(inodes)
+        # /proc/net/udp shows the local address as hex, little-endian: 0100007F is 127.0.0.1.
+        bad = [(proto, a) for proto, a in addrs if not a.split(":")[0] == "0100007F"]
+        if transport == "shm":
+            check(not addrs, "SHM must open no socket, found %s" % addrs)
+        else:
+            check(addrs, "UDP run opened no socket?")
+            check(not bad, "sockets not on 127.0.0.1: %s" % bad)
+        print("%s: %d processes, %d inet sockets, all on 127.0.0.1" % (transport, len(children), len(addrs)))
+
+
+def realtime(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        t0 = time.time()
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "3", "--realtime", "--out",
+                                             os.path.join(tmp, "dds"), "--quiet"])
+        codes = procs.wait_all(120)
+        check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        log = open(os.path.join(tmp, "launch.log")).read()
+        m = re.search(r"done: 3000 steps in ([0-9.]+) s .* (\d+) held, (\d+) deadline misses", log)
+        check(m, "no plant summary:\n" + log[-2000:])
+        wall = float(m.group(1))
+        check(2.9 < wall < 4.5, "real time: 3 s of flight took %.2f s of wall time" % wall)
+        s = json.load(open(os.path.join(tmp, "dds", "summary.json")))
+        check(s["runner"] == "dds-realtime" and "deadline_misses" in s["dds"], "summary: %s" % s.get("dds"))
+        check(s["dds"]["deadline_misses"] == int(m.group(3)), "monitor and plant disagree on deadline misses")
+        print("3 s in %.2f s of wall time, %s held, %s deadline misses" % (wall, m.group(2), m.group(3)))
+
+
+def manual_agent(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--only", "plant,monitor", "--duration", "2",
+                                             "--out", os.path.join(tmp, "dds"), "--quiet"])
+        for i in range(1, 7):  # as a user would, one terminal per UAV
+            procs.start("agent-%d" % i, [os.path.join(bin_dir, "hfc_agent"), "--config", PAPER, "--uav", str(i),
+                                         "--duration", "2", "--domain", str(domain)], tmp)
+        codes = procs.wait_all(120)
+        check(all(c == 0 for c in codes.values()), "exit codes %s" % codes)
+        s = json.load(open(os.path.join(tmp, "dds", "summary.json")))
+        check(s["steps"] == 2000, "steps %s" % s["steps"])
+        print("plant + monitor launched, 6 agents by hand: %d steps recorded" % s["steps"])
+
+
+CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
+         "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent}
+
+if __name__ == "__main__":
+    harness.private_shm()
+    bin_dir, domain, case = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    sys.exit(harness.run_test(CASES[case], bin_dir, domain, *sys.argv[4:]))
