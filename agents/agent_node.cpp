@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -72,7 +73,11 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   }
 
   // ---- listener (DDS threads): only wakes the main thread ----
-  void on_data_available(fdds::DataReader*) override {
+  void on_data_available(fdds::DataReader* reader) override {
+    // A neighbour's error usually arrives while this agent waits for its state: it is drained then,
+    // without a wake-up of its own.  Only a main thread that waits for errors is woken by one.
+    if (reader != state_reader && reader != plant_status_reader && !waiting_for_errors.load(std::memory_order_acquire))
+      return;
     {
       std::lock_guard<std::mutex> lock(mutex);
       woken = true;
@@ -271,6 +276,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         continue;
       }
       const auto error_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
+      waiting_for_errors.store(true, std::memory_order_release);
+      drain();  // an error may have arrived between the last drain and the flag
       while (!gather(k, lockstep) && !stop) {
         if (Clock::now() > error_deadline) {
           std::ostringstream why;
@@ -291,6 +298,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         }
         wait_and_drain();
       }
+      waiting_for_errors.store(false, std::memory_order_release);
       if (stop) break;
       UavState measured;
       measured.x = dds::get<6>(st.x());
@@ -332,6 +340,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
   std::condition_variable cv;
   bool woken = false;
+  std::atomic<bool> waiting_for_errors{false};
   std::deque<msg::UavState> states;
   std::vector<std::map<std::int64_t, VirtualError>> errors;  // per in-neighbour, by step
   msg::PlantPhase plant_phase = msg::PlantPhase::PLANT_WAITING;

@@ -91,7 +91,8 @@ YAML::Node load_with_bases(const std::string& yaml_text, const std::string& sour
       root["dds"]["profiles"].IsScalar()) {
     const std::filesystem::path p(root["dds"]["profiles"].Scalar());
     if (p.is_relative())
-      root["dds"]["profiles"] = (std::filesystem::path(source).parent_path() / p).lexically_normal().string();
+      root["dds"]["profiles"] =
+          std::filesystem::absolute(std::filesystem::path(source).parent_path() / p).lexically_normal().string();
   }
   if (!root.IsMap() || !root["extends"]) return root;
   const YAML::Node ext = root["extends"];

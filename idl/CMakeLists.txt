@@ -3,22 +3,34 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(HFC_IDL ${CMAKE_CURRENT_SOURCE_DIR}/hfc.idl)
 set(HFC_IDL_OUT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(MAKE_DIRECTORY ${HFC_IDL_OUT}/idl)
-set(HFC_IDL_SOURCES
-  ${HFC_IDL_OUT}/idl/hfc.cxx ${HFC_IDL_OUT}/idl/hfcPubSubTypes.cxx ${HFC_IDL_OUT}/idl/hfcTypeObject.cxx)
-set(HFC_IDL_HEADERS
-  ${HFC_IDL_OUT}/idl/hfc.h ${HFC_IDL_OUT}/idl/hfcPubSubTypes.h ${HFC_IDL_OUT}/idl/hfcTypeObject.h)
-add_custom_command(
-  OUTPUT ${HFC_IDL_SOURCES} ${HFC_IDL_HEADERS}
-  COMMAND ${FASTDDSGEN} -typeobject -cs -replace -d ${HFC_IDL_OUT}/idl ${HFC_IDL}
-  DEPENDS ${HFC_IDL}
-  COMMENT "fastddsgen: idl/hfc.idl"
-  VERBATIM)
+
+# One fastddsgen run per IDL file; outputs <name>.cxx, <name>PubSubTypes.cxx, <name>TypeObject.cxx.
+function(hfc_generate_idl name out_sources)
+  set(idl ${CMAKE_CURRENT_SOURCE_DIR}/${name}.idl)
+  set(gen ${HFC_IDL_OUT}/idl)
+  set(sources ${gen}/${name}.cxx ${gen}/${name}PubSubTypes.cxx ${gen}/${name}TypeObject.cxx)
+  set(headers ${gen}/${name}.h ${gen}/${name}PubSubTypes.h ${gen}/${name}TypeObject.h)
+  add_custom_command(
+    OUTPUT ${sources} ${headers}
+    COMMAND ${FASTDDSGEN} -typeobject -cs -replace -d ${gen} ${idl}
+    DEPENDS ${idl}
+    COMMENT "fastddsgen: idl/${name}.idl"
+    VERBATIM)
+  set(${out_sources} ${sources} ${headers} PARENT_SCOPE)
+endfunction()
+
+hfc_generate_idl(hfc HFC_IDL_SOURCES)
+hfc_generate_idl(bench HFC_BENCH_IDL_SOURCES)
 
 add_library(hfc_idl ${HFC_IDL_SOURCES})
 # Included as "idl/hfc.h"; SYSTEM keeps the generated code's warnings out of our -Werror.
 target_include_directories(hfc_idl SYSTEM PUBLIC ${HFC_IDL_OUT})
 target_link_libraries(hfc_idl PUBLIC fastrtps fastcdr hfc_cxx_standard)
 set_target_properties(hfc_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The bare round-trip benchmark's type (bench/).
+add_library(hfc_bench_idl ${HFC_BENCH_IDL_SOURCES})
+target_include_directories(hfc_bench_idl SYSTEM PUBLIC ${HFC_IDL_OUT})
+target_link_libraries(hfc_bench_idl PUBLIC fastrtps fastcdr hfc_cxx_standard)

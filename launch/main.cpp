@@ -49,13 +49,14 @@ int main(int argc, char** argv) {
   hfc::app::CommonOptions common;
   hfc::app::add_common_options(app, common);
   std::string out = "runs/launch";
-  std::string only;
+  std::string only, stats;
   bool no_monitor = false, quiet = false;
   app.add_option("--out", out, "the monitor's output directory")->capture_default_str();
   app.add_option("--only", only,
                  "start only these, comma-separated: plant, monitor, agents, or UAV ids (e.g. plant,monitor or 1,2)");
   app.add_flag("--no-monitor", no_monitor, "run without a monitor (plant and agents do not wait for one)");
   app.add_flag("--quiet", quiet, "pass --quiet to the monitor");
+  app.add_option("--stats", stats, "pass --stats FILE to the plant (bench/)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
       start("monitor", "hfc_monitor", extra);
     }
     for (int id : agents) start("agent-" + std::to_string(id), "hfc_agent", {"--uav", std::to_string(id)});
-    if (want_plant) start("plant", "hfc_plant", {});
+    if (want_plant) start("plant", "hfc_plant", stats.empty() ? std::vector<std::string>{} : std::vector<std::string>{"--stats", stats});
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     for (auto& c : children) c->signal(SIGTERM);

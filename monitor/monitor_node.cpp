@@ -57,35 +57,86 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     return p;
   }
 
-  // Listener (DDS threads): only wakes the main thread, which takes every sample itself.
-  void on_data_available(fdds::DataReader*) override {
+  // Listener (DDS threads).  Samples are taken here into `pending`, and the main thread is woken only
+  // when the next step to record is complete (once per step instead of 1 + N times); its 2 ms drain is
+  // the safety net for a notification DDS never delivers.
+  void on_data_available(fdds::DataReader* reader) override {
+    // Fast DDS calls this with the reader's own mutex held: take first, lock ours second, and never
+    // call into DDS while holding ours (the main thread does the same), so the two never invert.
+    Taken t = take(reader);
     {
       std::lock_guard<std::mutex> lock(mutex);
+      merge(t);
+      if (reader != plant_status_reader && !complete(next_record)) return;
       woken = true;
     }
     cv.notify_one();
   }
 
-  void wait_and_drain() {
+  struct Taken {
+    std::vector<msg::PlantTelemetry> telemetry;
+    std::vector<msg::AgentDiagnostics> diag;
+    std::vector<msg::PlantStatus> status;
+  };
+
+  /// Takes every available sample of one reader.  Must not be called with `mutex` held.
+  Taken take(fdds::DataReader* reader) {
+    Taken t;
+    fdds::SampleInfo info;
+    if (reader == telemetry_reader) {
+      for (msg::PlantTelemetry m; telemetry_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) t.telemetry.push_back(std::move(m));
+    } else if (reader == diag_reader) {
+      for (msg::AgentDiagnostics m; diag_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) t.diag.push_back(m);
+    } else {
+      for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) t.status.push_back(m);
+    }
+    return t;
+  }
+
+  /// Files taken samples by step.  Caller holds the mutex.
+  void merge(Taken& t) {
+    for (auto& m : t.telemetry) {
+      if (static_cast<int>(m.uavs().size()) != n || m.step() < next_record) continue;
+      pending_for(m.step()).telemetry = std::move(m);
+    }
+    for (auto& m : t.diag) {
+      const int i = m.uav_id() - 1;
+      if (i < 0 || i >= n || m.step() < next_record) continue;
+      Pending& p = pending_for(m.step());
+      if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
+      p.diag[static_cast<size_t>(i)] = m;
+    }
+    for (auto& m : t.status) plant = m;
+  }
+
+  /// Caller holds the mutex.
+  bool complete(std::int64_t k) const {
+    auto it = pending.find(k);
+    return it != pending.end() && it->second.telemetry && it->second.diag_count == n;
+  }
+
+  /// Waits for a wake-up (at most 2 ms), drains, and moves out the complete steps in order.
+  std::vector<Pending> wait_for_steps() {
     {
       std::unique_lock<std::mutex> lock(mutex);
       cv.wait_for(lock, std::chrono::milliseconds(2), [this] { return woken; });
       woken = false;
     }
-    fdds::SampleInfo info;
-    for (msg::PlantTelemetry m; telemetry_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
-      if (!info.valid_data || static_cast<int>(m.uavs().size()) != n || m.step() < next_record) continue;
-      pending_for(m.step()).telemetry = std::move(m);
+    std::vector<Taken> taken;
+    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) taken.push_back(take(r));
+    std::lock_guard<std::mutex> lock(mutex);
+    for (Taken& t : taken) merge(t);
+    std::vector<Pending> ready;
+    for (auto it = pending.find(next_record); it != pending.end() && complete(next_record); it = pending.find(next_record)) {
+      ready.push_back(std::move(it->second));
+      pending.erase(it);
+      ++next_record;
     }
-    for (msg::AgentDiagnostics m; diag_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
-      const int i = m.uav_id() - 1;
-      if (!info.valid_data || i < 0 || i >= n || m.step() < next_record) continue;
-      Pending& p = pending_for(m.step());
-      if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
-      p.diag[static_cast<size_t>(i)] = m;
-    }
-    for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-      if (info.valid_data) plant = m;
+    plant_seen = plant;
+    return ready;
   }
 
   /// Fills records from one complete step: the same fields hfc_sim's fill_record sets.
@@ -154,35 +205,32 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     std::uint64_t held = 0, misses = 0;
     auto progress_at = Clock::now();
     std::int64_t progress_step = -1;
+    std::int64_t recorded = 0;
     while (true) {
-      wait_and_drain();
-      if (next_record != progress_step) {
-        progress_step = next_record;
-        progress_at = Clock::now();
-      }
-      // Record every complete step, in order.
-      for (auto it = pending.find(next_record); it != pending.end() && it->second.telemetry && it->second.diag_count == n;
-           it = pending.find(next_record)) {
+      for (Pending& p : wait_for_steps()) {
         if (!first) first = Clock::now();
-        assemble(it->second);
-        held = it->second.telemetry->held_commands();
-        misses = it->second.telemetry->deadline_misses();
-        pending.erase(it);
-        const double t = static_cast<double>(next_record) * s.t_step;
-        const StackedNorms& norms = recorder.record(next_record, t, records);
-        ++next_record;
+        assemble(p);
+        held = p.telemetry->held_commands();
+        misses = p.telemetry->deadline_misses();
+        const double t = static_cast<double>(recorded) * s.t_step;
+        const StackedNorms& norms = recorder.record(recorded, t, records);
+        ++recorded;
         const auto now = Clock::now();
         if (!opt.quiet && now - last_print > duration<double>(opt.print_period)) {
-          const double rate = static_cast<double>(next_record - printed_at) / duration<double>(now - last_print).count();
+          const double rate = static_cast<double>(recorded - printed_at) / duration<double>(now - last_print).count();
           last_print = now;
-          printed_at = next_record;
+          printed_at = recorded;
           print_line(t, norms, rate);
         }
       }
-      if (next_record >= total) break;
+      if (recorded != progress_step) {
+        progress_step = recorded;
+        progress_at = Clock::now();
+      }
+      if (recorded >= total) break;
       // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 2 x step_timeout.
       const double idle = duration<double>(Clock::now() - progress_at).count();
-      const bool plant_waiting = plant && plant->phase() == msg::PlantPhase::PLANT_WAITING;
+      const bool plant_waiting = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_WAITING;
       const double limit = first ? 2.0 * s.dds.step_timeout : (plant_waiting ? 4.0 : 2.0) * s.dds.ready_timeout;
       if (idle > limit) {
         code = 4;
@@ -196,16 +244,16 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         break;
       }
       // The plant's last status can overtake the last step's samples (other topics): allow a grace time.
-      const bool ended = plant && (plant->phase() == msg::PlantPhase::PLANT_FAILED ||
-                                   plant->phase() == msg::PlantPhase::PLANT_DONE);
+      const bool ended = plant_seen && (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED ||
+                                   plant_seen->phase() == msg::PlantPhase::PLANT_DONE);
       if (ended && !ended_at) ended_at = Clock::now();
       if (ended && Clock::now() - *ended_at > seconds(2)) {
-        if (plant->phase() == msg::PlantPhase::PLANT_FAILED) {
-          code = std::string(plant->message()) == "diverged" ? 3 : 1;
-          failure = "plant failed: " + std::string(plant->message());
+        if (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED) {
+          code = std::string(plant_seen->message()) == "diverged" ? 3 : 1;
+          failure = "plant failed: " + std::string(plant_seen->message());
         } else {
           code = 1;
-          failure = "plant finished but only " + std::to_string(next_record) + " of " + std::to_string(total) +
+          failure = "plant finished but only " + std::to_string(recorded) + " of " + std::to_string(total) +
                     " steps were complete";
         }
         break;
@@ -218,8 +266,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
                                  ", \"deadline_misses\": " + std::to_string(misses) + "}"}});
     const auto& norms = recorder.last_norms();
     std::printf("%s %s over DDS (%s): %lld steps in %.2f s (%.0f steps/s); final formation error %.3e m; wrote %s\n",
-                s.name.c_str(), variant_name(s.variant), s.dds.transport.c_str(), static_cast<long long>(next_record),
-                wall, wall > 0 ? static_cast<double>(next_record) / wall : 0.0, norms.formation_error,
+                s.name.c_str(), variant_name(s.variant), s.dds.transport.c_str(), static_cast<long long>(recorded),
+                wall, wall > 0 ? static_cast<double>(recorded) / wall : 0.0, norms.formation_error,
                 opt.out_dir.c_str());
     if (code != 0) log->error("{}", failure);
     return code;
@@ -234,12 +282,13 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   fdds::DataReader* diag_reader = nullptr;
   fdds::DataReader* plant_status_reader = nullptr;
 
-  std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
+  std::mutex mutex;  // guards `woken`, `pending`, `next_record` and `plant`
   std::condition_variable cv;
   bool woken = false;
   std::map<std::int64_t, Pending> pending;
   std::int64_t next_record = 0;
   std::optional<msg::PlantStatus> plant;
+  std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
   std::vector<UavRecord> records;
 };
 

@@ -10,7 +10,9 @@ int main(int argc, char** argv) {
   hfc::app::CommonOptions common;
   hfc::app::add_common_options(app, common);
   bool no_monitor = false;
+  std::string stats;
   app.add_flag("--no-monitor", no_monitor, "do not wait for a monitor and publish no telemetry");
+  app.add_option("--stats", stats, "write steps/s and the round trip's p50/p99 to this JSON file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -21,7 +23,7 @@ int main(int argc, char** argv) {
   if (!scenario) return hfc::app::kBadConfig;
   const auto& stop = hfc::app::stop_flag();
   try {
-    hfc::plant::PlantNode node(*scenario, {.expect_monitor = !no_monitor}, log);
+    hfc::plant::PlantNode node(*scenario, {.expect_monitor = !no_monitor, .stats_file = stats}, log);
     return node.run(stop);
   } catch (const std::exception& e) {
     log->error("{}", e.what());

@@ -1,6 +1,8 @@
 #include "plant/plant_node.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <fstream>
 #include <condition_variable>
 #include <map>
 #include <mutex>
@@ -58,13 +60,51 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     agent_status_reader->set_listener(nullptr);
   }
 
-  // Listener (DDS threads): only wakes the main thread, which takes every sample itself.
-  void on_data_available(fdds::DataReader*) override {
-    {
+  // Listener (DDS threads).  Commands are taken here, and the main thread is woken only when the
+  // current step's set is complete (one wake-up per step instead of one per UAV); anything else just
+  // wakes it.  The main thread's 1 ms drain is the safety net for a notification DDS never delivers.
+  void on_data_available(fdds::DataReader* reader) override {
+    if (reader == command_reader) {
+      // Fast DDS calls this with the reader's own mutex held: take first, lock ours second, and never
+      // call into DDS while holding ours (the main thread does the same), so the two never invert.
+      auto taken = take_commands();
+      std::lock_guard<std::mutex> lock(mutex);
+      merge(taken);
+      if (!commands_complete(current_step)) return;
+      woken = true;
+    } else {
       std::lock_guard<std::mutex> lock(mutex);
       woken = true;
     }
     cv.notify_one();
+  }
+
+  /// Takes every available command.  Must not be called with `mutex` held.
+  std::vector<msg::MotorCommand> take_commands() {
+    std::vector<msg::MotorCommand> taken;
+    fdds::SampleInfo info;
+    for (msg::MotorCommand m; command_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+      if (info.valid_data) taken.push_back(m);
+    return taken;
+  }
+
+  /// Validates and files taken commands.  Caller holds the mutex.
+  void merge(const std::vector<msg::MotorCommand>& taken) {
+    for (const msg::MotorCommand& m : taken) {
+      const int i = m.uav_id() - 1;
+      if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
+        ++rejected;
+        continue;
+      }
+      commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
+    }
+  }
+
+  /// Caller holds the mutex.
+  bool commands_complete(std::int64_t k) const {
+    for (const auto& c : commands)
+      if (!c.count(k)) return false;
+    return true;
   }
 
   /// Waits at most until `until` and at most 1 ms for a wake-up, then drains every reader.
@@ -78,16 +118,12 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   }
 
   void drain() {
-    fdds::SampleInfo info;
-    for (msg::MotorCommand m; command_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
-      if (!info.valid_data) continue;
-      const int i = m.uav_id() - 1;
-      if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
-        ++rejected;
-        continue;
-      }
-      commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
+    {
+      auto taken = take_commands();
+      std::lock_guard<std::mutex> lock(mutex);
+      merge(taken);
     }
+    fdds::SampleInfo info;
     for (msg::AgentStatus m; agent_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
       if (!info.valid_data) continue;
       const int i = m.uav_id() - 1;
@@ -192,20 +228,25 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     auto rate_mark = t0;
     std::int64_t rate_steps = 0;
     std::vector<msg::UavMode> modes(static_cast<size_t>(n), msg::UavMode::UAV_FLYING);
+    round_trip_us.reserve(static_cast<size_t>(total));
     for (std::int64_t k = 0; k < total; ++k) {
-      current_step = k;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        current_step = k;
+      }
+      const auto step_start = Clock::now();
       publish_states(false);
       // Collect every command for step k.
       const Clock::time_point deadline = lockstep ? Clock::now() + duration_cast<Clock::duration>(duration<double>(s.dds.step_timeout))
                                      : t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1));
       {
         auto all_in = [&] {
-          for (const auto& c : commands)
-            if (!c.count(k)) return false;
-          return true;
+          std::lock_guard<std::mutex> lock(mutex);
+          return commands_complete(k);
         };
         while (!all_in() && !stop && Clock::now() < deadline) wait_and_drain(deadline);
         if (stop) return 130;
+        std::lock_guard<std::mutex> lock(mutex);
         std::ostringstream late;
         for (int i = 0; i < n; ++i) {
           auto& c = commands[static_cast<size_t>(i)];
@@ -230,6 +271,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
           ++deadline_misses;
         }
       }
+      round_trip_us.push_back(static_cast<float>(duration<double, std::micro>(Clock::now() - step_start).count()));
       publish_telemetry(modes);
       if (!plant.step(applied)) {
         log->error("diverged: non-finite state after step {} (t = {:.3f} s)", k, plant.time());
@@ -249,9 +291,19 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     publish_states(true);
     publish_status(msg::PlantPhase::PLANT_DONE);
     const double wall = duration<double>(Clock::now() - t0).count();
-    log->info("done: {} steps in {:.2f} s ({:.0f} steps/s, {:.2f}x real time), {} held, {} deadline misses, {} rejected",
-              total, wall, static_cast<double>(total) / wall, static_cast<double>(total) * s.t_step / wall, held_count,
-              deadline_misses, rejected);
+    std::vector<float> sorted = round_trip_us;
+    std::sort(sorted.begin(), sorted.end());
+    auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * (sorted.size() - 1))]; };
+    log->info("done: {} steps in {:.2f} s ({:.0f} steps/s, {:.2f}x real time), round trip p50 {:.0f} us p99 {:.0f} us, "
+              "{} held, {} deadline misses, {} rejected",
+              total, wall, static_cast<double>(total) / wall, static_cast<double>(total) * s.t_step / wall, pct(0.5),
+              pct(0.99), held_count, deadline_misses, rejected);
+    if (!opt.stats_file.empty()) {
+      std::ofstream f(opt.stats_file);
+      f << "{\"steps\": " << total << ", \"wall_s\": " << wall << ", \"steps_per_s\": " << static_cast<double>(total) / wall
+        << ", \"real_time_factor\": " << static_cast<double>(total) * s.t_step / wall << ", \"p50_us\": " << pct(0.5)
+        << ", \"p99_us\": " << pct(0.99) << ", \"transport\": \"" << s.dds.transport << "\"}\n";
+    }
     // Let the final samples reach every agent before the participant goes.
     const auto linger = Clock::now() + seconds(2);
     while (Clock::now() < linger && !stop) {
@@ -277,7 +329,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   fdds::DataReader* command_reader = nullptr;
   fdds::DataReader* agent_status_reader = nullptr;
 
-  std::mutex mutex;  // guards `woken` only; everything else belongs to the main thread
+  std::mutex mutex;  // guards `woken`, `commands`, `current_step` and `rejected`; the rest is the main thread's
   std::condition_variable cv;
   bool woken = false;
   std::vector<std::map<std::int64_t, Vec4>> commands;  // per UAV, by step
@@ -289,6 +341,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   std::uint64_t deadline_misses = 0;
   std::uint64_t rejected = 0;
   double step_rate = 0.0;
+  std::vector<float> round_trip_us;  ///< per step: states out -> every command in
 
   msg::UavState state;
   msg::PlantTelemetry telemetry;

@@ -10,6 +10,7 @@
 //   end       publish the final state (final_step = true) and report DONE
 #include <atomic>
 #include <memory>
+#include <string>
 
 #include <spdlog/logger.h>
 
@@ -21,6 +22,7 @@ class PlantNode {
  public:
   struct Options {
     bool expect_monitor = true;
+    std::string stats_file;  ///< if set: JSON with steps/s and the per-step round trip's p50/p99 (bench/)
   };
 
   PlantNode(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> log);

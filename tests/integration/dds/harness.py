@@ -80,13 +80,21 @@ class Procs:
         for p in self.procs:
             if p.poll() is None:
                 p.send_signal(signal.SIGTERM)
-        deadline = time.time() + 5
+        # hfc_launch itself forwards SIGTERM and kills what is left after 5 s: give it the time.
+        deadline = time.time() + 10
         for p in self.procs:
             try:
                 p.wait(max(0.1, deadline - time.time()))
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
+        # Whatever a launcher started and left behind (it logs each child's PID) is ended by PID too.
+        for p in self.procs:
+            for pid in logged_children(p.hfc_log):
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
         if os.environ.get("HFC_PRIVATE_SHM") != "1":
             maps = mapped_shm()
             for n in shm_segments() - self.shm_before:
@@ -97,6 +105,14 @@ class Procs:
                     except OSError:
                         pass
         return False
+
+
+def logged_children(log_path):
+    import re
+    try:
+        return [int(x) for x in re.findall(r"started \S+ \(pid (\d+)\)", open(log_path).read())]
+    except OSError:
+        return []
 
 
 def mapped_shm():

@@ -78,7 +78,9 @@ def missing_agent(bin_dir, domain):
         log = open(os.path.join(tmp, "launch.log")).read()
         check(codes["launch"] == 4, "hfc_launch exited %s, expected 4 (timeout):\n%s" % (codes["launch"], log[-3000:]))
         check(re.search(r"not ready after 4 s:.*UAV 6 \(no agent\)", log), "the plant must name UAV 6:\n" + log[-3000:])
-        check("UAV 1 (" not in log.split("not ready after")[1].split("\n")[0], "only UAV 6 is missing:\n" + log[-2000:])
+        # UAV 6's neighbours may be reported "not ready" (they wait for its error), but only UAV 6 has no agent.
+        line = log.split("not ready after 4 s:")[1].split("\n")[0]
+        check(re.findall(r"UAV (\d+) \(no agent\)", line) == ["6"], "only UAV 6 has no agent: " + line)
         check(re.search(r"plant exited with code 4 \(timeout\)", log), "hfc_launch must name the plant:\n" + log[-2000:])
         check(elapsed < 4 + 20, "took %.1f s" % elapsed)
         print("missing UAV 6 reported after %.1f s" % elapsed)

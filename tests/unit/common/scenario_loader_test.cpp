@@ -72,6 +72,19 @@ TEST(ScenarioLoader, LoadsThePaperScenarioExactly) {
   EXPECT_EQ(s.controller_params(0).differentiator.tsc_window_steps, 10);
 }
 
+TEST(ScenarioLoader, ResolvesTheProfilesFileAgainstTheFileThatNamesIt) {
+  // Given a relative config path (as users type it) and an overlay in another directory,
+  // Then dds.profiles resolves to config/dds/hfc_profiles.xml, which exists.
+  const auto cwd = std::filesystem::current_path();
+  std::filesystem::current_path(HFC_SOURCE_DIR);
+  const Scenario direct = load_scenario("config/paper.yaml");
+  std::filesystem::current_path(cwd);
+  EXPECT_TRUE(std::filesystem::exists(direct.dds.profiles_file)) << direct.dds.profiles_file;
+  const Scenario via_overlay = load_scenario(overlay("elsewhere.yaml", "name: y\n"));
+  EXPECT_EQ(std::filesystem::weakly_canonical(via_overlay.dds.profiles_file),
+            std::filesystem::weakly_canonical(direct.dds.profiles_file));
+}
+
 TEST(ScenarioLoader, ExtendsMergesOverTheBase) {
   const Scenario s = load_scenario(overlay("long.yaml", "name: x\nsimulation: {duration: 300.0}\n"));
   EXPECT_EQ(s.name, "x");
