@@ -49,6 +49,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     status_writer = participant.writer<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
     plant_status_reader = participant.reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
     errors.resize(neighbours.size());
+    edge_stats.resize(neighbours.size());
     // Readers only for in-neighbours: the graph decides who listens to whom.
     for (const InNeighbour& n : neighbours)
       error_readers.push_back(
@@ -88,6 +89,10 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   /// Waits for a listener wake-up (at most 1 ms, so a notification DDS never delivers costs at most that),
   /// then takes every available sample from every reader.  Main thread only.
   void wait_and_drain() {
+    if (running && Clock::now() - last_status > std::chrono::milliseconds(500)) {
+      last_status = Clock::now();
+      publish_status(msg::AgentPhase::AGENT_RUNNING);  // keeps edge health current while waiting
+    }
     {
       std::unique_lock<std::mutex> lock(mutex);
       cv.wait_for(lock, std::chrono::milliseconds(1), [this] { return woken; });
@@ -113,11 +118,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
           continue;
         }
         errors[j][m.step()] = VirtualError{dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
+        EdgeStats& e = edge_stats[j];
+        e.note(m.step());
         // The repeated previous step fills a gap left by a lost sample (and is identical otherwise).
         if (m.has_previous() && dds::all_finite(m.previous_delta_x_bar()) && dds::all_finite(m.previous_delta_v_bar()) &&
             !errors[j].count(m.step() - 1) && m.step() - 1 >= controller.next_step()) {
           errors[j][m.step() - 1] =
               VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
+          e.recovered(m.step() - 1);
           ++recovered_errors;
         }
       }
@@ -148,8 +156,55 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     return os.str();
   }
 
+  /// Receive-side health of one in-edge: counts, rate, age and the steps that never arrived.
+  struct EdgeStats {
+    std::uint64_t received = 0;           ///< samples
+    std::uint64_t obtained = 0;           ///< distinct steps, including ones recovered from the next sample
+    std::int64_t first = -1, newest = -1;
+    Clock::time_point last_rx{};
+    std::uint64_t window_count = 0;
+    Clock::time_point window_start = Clock::now();
+    double rate = 0.0;
+    void note(std::int64_t step) {
+      ++received;
+      ++window_count;
+      last_rx = Clock::now();
+      if (first < 0) first = step;
+      if (step > newest) {
+        newest = step;
+        ++obtained;
+      }
+    }
+    void recovered(std::int64_t) { ++obtained; }
+    std::uint64_t drops() const {
+      const std::int64_t span = newest < 0 ? 0 : newest - first + 1;
+      return span > static_cast<std::int64_t>(obtained) ? static_cast<std::uint64_t>(span) - obtained : 0;
+    }
+  };
+
   void publish_status(msg::AgentPhase phase) {
     msg::AgentStatus st;
+    const auto now = Clock::now();
+    for (size_t j = 0; j < neighbours.size(); ++j) {
+      EdgeStats& e = edge_stats[j];
+      const double win = std::chrono::duration<double>(now - e.window_start).count();
+      if (win > 0.2) {
+        e.rate = static_cast<double>(e.window_count) / win;
+        e.window_count = 0;
+        e.window_start = now;
+      }
+      msg::EdgeHealth h;
+      h.from_uav(static_cast<uint16_t>(neighbours[j].index + 1));
+      h.rate_hz(e.rate);
+      const double age = e.received ? std::chrono::duration<double>(now - e.last_rx).count() : 1e9;
+      h.age_s(e.received ? age : -1.0);
+      h.received(e.received);
+      h.drops(e.drops());
+      h.state(age < s.dds.edge_stale_after  ? msg::EdgeState::EDGE_ALIVE
+              : age < s.dds.edge_lost_after ? msg::EdgeState::EDGE_STALE
+                                            : msg::EdgeState::EDGE_LOST);
+      st.edges().push_back(h);
+    }
     st.uav_id(static_cast<uint16_t>(opt.uav_id));
     st.phase(phase);
     st.next_step(controller.next_step());
@@ -243,7 +298,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     publish_status(msg::AgentPhase::AGENT_READY);
     log->info("ready: {} in-neighbour(s), transport {}", neighbours.size(), participant.profile());
 
-    auto last_status = Clock::now();
+    last_status = Clock::now();
+    running = true;
     while (!stop) {
       const auto state_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
@@ -263,7 +319,11 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       const msg::UavState st = states.front();
       states.pop_front();
       if (st.final_step()) {
+        // Reliable delivery needs the writers alive until their samples are acknowledged.
+        if (diag_writer && diag_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
+          log->warn("diagnostics not acknowledged by the monitor within 10 s");
         publish_status(msg::AgentPhase::AGENT_DONE);
+        status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
         log->info("done: {} steps, {} rejected input(s), {} virtual error(s) recovered from the next sample", steps,
                   invalid_inputs, recovered_errors);
         return 0;
@@ -312,7 +372,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       publish_output(k, out);
       publish_error();  // for step k + 1
       ++steps;
-      if (Clock::now() - last_status > seconds(1)) {
+      if (Clock::now() - last_status > milliseconds(500)) {
         last_status = Clock::now();
         publish_status(msg::AgentPhase::AGENT_RUNNING);
       }
@@ -343,11 +403,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   std::atomic<bool> waiting_for_errors{false};
   std::deque<msg::UavState> states;
   std::vector<std::map<std::int64_t, VirtualError>> errors;  // per in-neighbour, by step
+  std::vector<EdgeStats> edge_stats;                          // per in-neighbour
   msg::PlantPhase plant_phase = msg::PlantPhase::PLANT_WAITING;
   std::vector<NeighbourError> gathered;
   std::uint64_t steps = 0;
   std::uint64_t invalid_inputs = 0;
   std::uint64_t recovered_errors = 0;
+  Clock::time_point last_status{};
+  bool running = false;
   bool published_error = false;
 
   msg::MotorCommand command;

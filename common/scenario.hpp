@@ -30,6 +30,8 @@ struct DdsConfig {
   double step_timeout = 10.0;         ///< [s] a lockstep wait longer than this is an error
   bool realtime = false;              ///< pace steps to wall time instead of lockstep
   double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
+  double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
+  double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
 };
 
 struct Scenario {

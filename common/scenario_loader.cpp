@@ -233,6 +233,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     d.read("step_timeout", s.dds.step_timeout, false, positive());
     d.read("realtime", s.dds.realtime);
     d.read("rate_factor", s.dds.rate_factor, false, positive());
+    d.read("edge_stale_after", s.dds.edge_stale_after, false, positive());
+    d.read("edge_lost_after", s.dds.edge_lost_after, false, positive());
+    if (s.dds.edge_lost_after <= s.dds.edge_stale_after)
+      d.report("edge_lost_after", "must be greater than dds.edge_stale_after");
     d.finish();
   }
   top.finish();

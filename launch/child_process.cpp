@@ -12,7 +12,8 @@
 
 namespace hfc::launch {
 
-ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv) : name_(std::move(name)) {
+ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv, bool pipe_stdout)
+    : name_(std::move(name)) {
   int out[2], err[2];
   if (pipe2(out, O_CLOEXEC) != 0 || pipe2(err, O_CLOEXEC) != 0)
     throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
@@ -22,7 +23,7 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv) : na
   if (pid_ == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(1);  // the launcher died before prctl took effect
-    dup2(out[1], STDOUT_FILENO);
+    if (pipe_stdout) dup2(out[1], STDOUT_FILENO);
     dup2(err[1], STDERR_FILENO);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
@@ -34,9 +35,13 @@ ChildProcess::ChildProcess(std::string name, std::vector<std::string> argv) : na
   }
   close(out[1]);
   close(err[1]);
+  if (!pipe_stdout) {
+    close(out[0]);
+    out[0] = -1;
+  }
   out_fd_ = out[0];
   err_fd_ = err[0];
-  fcntl(out_fd_, F_SETFL, O_NONBLOCK);
+  if (out_fd_ >= 0) fcntl(out_fd_, F_SETFL, O_NONBLOCK);
   fcntl(err_fd_, F_SETFL, O_NONBLOCK);
   running_ = true;
 }

@@ -12,7 +12,8 @@ class ChildProcess {
  public:
   /// Starts `argv[0]` with the arguments; throws std::runtime_error when fork/pipe fail.  The child
   /// gets SIGTERM if the launcher dies (PR_SET_PDEATHSIG), so nothing outlives a killed launcher.
-  ChildProcess(std::string name, std::vector<std::string> argv);
+  /// With pipe_stdout false the child writes straight to the launcher's stdout (a terminal it may own).
+  ChildProcess(std::string name, std::vector<std::string> argv, bool pipe_stdout = true);
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;

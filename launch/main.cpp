@@ -111,18 +111,36 @@ int main(int argc, char** argv) {
   setenv("HFC_LAUNCHED", "1", 1);
   const hfc::launch::ShmJanitor janitor;
   std::vector<std::unique_ptr<hfc::launch::ChildProcess>> children;
-  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra) {
+  // On a terminal the monitor's full-screen view gets it; every other line goes to <out>/processes.log.
+  const bool tui = want_monitor && !quiet && isatty(STDOUT_FILENO) && isatty(STDERR_FILENO);
+  std::FILE* sink_out = stdout;
+  std::FILE* sink_err = stderr;
+  std::string processes_log;
+  if (tui) {
+    std::filesystem::create_directories(out);
+    processes_log = (std::filesystem::path(out) / "processes.log").string();
+    sink_out = sink_err = std::fopen(processes_log.c_str(), "w");
+    if (!sink_out) {
+      log->error("{}: cannot open for writing", processes_log);
+      return hfc::app::kFailure;
+    }
+    log->info("processes log to {}; the monitor takes the terminal", processes_log);
+  }
+  std::vector<std::string> errors_seen;
+  auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra, bool pipe_out = true) {
     std::vector<std::string> args{(bin / exe).string()};
     args.insert(args.end(), shared.begin(), shared.end());
     args.insert(args.end(), extra.begin(), extra.end());
-    children.push_back(std::make_unique<hfc::launch::ChildProcess>(name, args));
-    log->info("started {} (pid {})", name, children.back()->pid());
+    children.push_back(std::make_unique<hfc::launch::ChildProcess>(name, args, pipe_out));
+    (tui ? static_cast<void>(std::fprintf(sink_out, "started %s (pid %d)\n", name.c_str(), children.back()->pid()))
+         : log->info("started {} (pid {})", name, children.back()->pid()));
   };
   try {
     if (want_monitor) {
       std::vector<std::string> extra{"--out", out};
       if (quiet) extra.push_back("--quiet");
-      start("monitor", "hfc_monitor", extra);
+      if (tui) extra.insert(extra.end(), {"--view", "tui"});
+      start("monitor", "hfc_monitor", extra, !tui);
     }
     for (int id : agents) start("agent-" + std::to_string(id), "hfc_agent", {"--uav", std::to_string(id)});
     if (want_plant) start("plant", "hfc_plant", stats.empty() ? std::vector<std::string>{} : std::vector<std::string>{"--stats", stats});
@@ -152,9 +170,12 @@ int main(int argc, char** argv) {
       if (!(fds[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       auto* c = owners[k];
       const bool is_err = fds[k].fd == c->stderr_fd();
-      for (const auto& line : c->read_lines(fds[k].fd))
-        std::fprintf(is_err ? stderr : stdout, "[%-*s] %s\n", static_cast<int>(width), c->name().c_str(), line.c_str());
-      std::fflush(is_err ? stderr : stdout);
+      std::FILE* sink = is_err ? sink_err : sink_out;
+      for (const auto& line : c->read_lines(fds[k].fd)) {
+        std::fprintf(sink, "[%-*s] %s\n", static_cast<int>(width), c->name().c_str(), line.c_str());
+        if (tui && line.find("[error]") != std::string::npos) errors_seen.push_back("[" + c->name() + "] " + line);
+      }
+      std::fflush(sink);
     }
     bool all_done = true;
     for (auto& c : children) {
@@ -184,6 +205,12 @@ int main(int argc, char** argv) {
     }
   }
 
+  if (tui) {
+    std::fclose(sink_out);
+    // The terminal is the launcher's again: show what went wrong, if anything.
+    for (const auto& e : errors_seen) std::fprintf(stderr, "%s\n", e.c_str());
+    std::fprintf(stderr, "every process's output: %s\n", processes_log.c_str());
+  }
   const int removed = janitor.clean();
   if (removed > 0) log->info("removed {} orphaned shared-memory segment(s)", removed);
 

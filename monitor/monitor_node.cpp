@@ -19,6 +19,7 @@
 #include "common/motor_mixer.hpp"
 #include "common/scenario_loader.hpp"
 #include "idl/hfcPubSubTypes.h"
+#include "monitor/console_view.hpp"
 #include "monitor/run_recorder.hpp"
 
 namespace hfc::monitor {
@@ -44,11 +45,14 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     telemetry_reader = participant.reader<PlantTelemetryPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
     diag_reader = participant.reader<AgentDiagnosticsPubSubType>(dds::kDiagnosticsTopic, dds::kRecordProfile);
     plant_status_reader = participant.reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
-    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) r->set_listener(this);
+    agent_status_reader = participant.reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
+    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader, agent_status_reader})
+      r->set_listener(this);
   }
 
   ~Impl() override {
-    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) r->set_listener(nullptr);
+    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader, agent_status_reader})
+      r->set_listener(nullptr);
   }
 
   Pending& pending_for(std::int64_t k) {
@@ -67,7 +71,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     {
       std::lock_guard<std::mutex> lock(mutex);
       merge(t);
-      if (reader != plant_status_reader && !complete(next_record)) return;
+      if ((reader == telemetry_reader || reader == diag_reader) && !complete(next_record)) return;
       woken = true;
     }
     cv.notify_one();
@@ -77,6 +81,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     std::vector<msg::PlantTelemetry> telemetry;
     std::vector<msg::AgentDiagnostics> diag;
     std::vector<msg::PlantStatus> status;
+    std::vector<msg::AgentStatus> agents;
   };
 
   /// Takes every available sample of one reader.  Must not be called with `mutex` held.
@@ -89,9 +94,12 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     } else if (reader == diag_reader) {
       for (msg::AgentDiagnostics m; diag_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) t.diag.push_back(m);
-    } else {
+    } else if (reader == plant_status_reader) {
       for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) t.status.push_back(m);
+    } else {
+      for (msg::AgentStatus m; agent_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) t.agents.push_back(m);
     }
     return t;
   }
@@ -110,6 +118,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       p.diag[static_cast<size_t>(i)] = m;
     }
     for (auto& m : t.status) plant = m;
+    for (auto& m : t.agents)
+      if (m.uav_id() >= 1 && m.uav_id() <= n) agent_status[m.uav_id()] = m;
   }
 
   /// Caller holds the mutex.
@@ -126,7 +136,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       woken = false;
     }
     std::vector<Taken> taken;
-    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader}) taken.push_back(take(r));
+    for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader, agent_status_reader})
+      taken.push_back(take(r));
     std::lock_guard<std::mutex> lock(mutex);
     for (Taken& t : taken) merge(t);
     std::vector<Pending> ready;
@@ -136,6 +147,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       ++next_record;
     }
     plant_seen = plant;
+    agents_seen = agent_status;
     return ready;
   }
 
@@ -173,17 +185,42 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     }
   }
 
-  void print_line(double t, const StackedNorms& norms, double rate) {
-    int worst = 0;
-    double worst_err = -1.0;
+  ConsoleSnapshot snapshot(double t, const StackedNorms& norms, double rate) const {
+    constexpr double kRadToDeg = 180.0 / M_PI;
+    ConsoleSnapshot v;
+    v.scenario = s.name;
+    v.mode = (s.dds.realtime ? "real time x" + std::to_string(s.dds.rate_factor).substr(0, 4) : std::string("lockstep")) +
+             " " + s.dds.transport + ", domain " + std::to_string(s.dds.domain);
+    static const char* phases[] = {"waiting", "running", "done", "failed"};
+    v.plant_phase = plant_seen ? phases[static_cast<int>(plant_seen->phase())] : "not seen";
+    v.t = t;
+    v.duration = s.duration;
+    v.step_rate = rate;
+    v.realtime_factor = rate * s.t_step;
+    v.deadline_misses = misses;
+    v.held_commands = held;
+    v.formation_error = norms.formation_error;
+    v.w_tilde = norms.w_tilde;
     for (int i = 0; i < n; ++i) {
-      const double e = position_error(records[static_cast<size_t>(i)]);
-      if (e > worst_err) worst_err = e, worst = i + 1;
+      const UavRecord& r = records[static_cast<size_t>(i)];
+      v.uavs.push_back({i + 1, position_error(r), r.delta_x_bar.norm(), (r.w_true - r.w_hat).norm(),
+                        r.state.x(3) * kRadToDeg, r.state.x(4) * kRadToDeg, r.thrust, r.status});
     }
-    std::printf("t %7.2f / %.0f s | %6.0f steps/s | %5.2fx real time | formation error %.3e m | worst UAV %d (%.2e m) | "
-                "|w~| %.2e\n",
-                t, s.duration, rate, rate * s.t_step, norms.formation_error, worst, worst_err, norms.w_tilde);
-    std::fflush(stdout);
+    // Edges as their receivers see them; before an agent reports, its edges come from the graph.
+    for (int i = 0; i < n; ++i) {
+      auto it = agents_seen.find(i + 1);
+      for (const InNeighbour& nb : s.graph->in_neighbours(i)) {
+        ConsoleSnapshot::Edge e{nb.index + 1, i + 1, 0.0, 0.0, 0, EdgeState::kUnknown};
+        if (it != agents_seen.end())
+          for (const msg::EdgeHealth& h : it->second.edges())
+            if (h.from_uav() == nb.index + 1)
+              e = {h.from_uav(), i + 1, h.rate_hz(), h.age_s(), h.drops(), static_cast<EdgeState>(h.state())};
+        v.edges.push_back(e);
+      }
+    }
+    v.trend = trend;
+    v.trend_period = kTrendPeriod;
+    return v;
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -197,12 +234,19 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       cfg << s.resolved_yaml;
     }
     log->info("recording to {}", opt.out_dir.string());
+    std::unique_ptr<ConsoleView> view;
+    if (opt.view == MonitorNode::View::kTui) view = std::make_unique<CursesView>();
+    if (opt.view == MonitorNode::View::kLine) view = std::make_unique<LineView>(stdout);
+    const double redraw = opt.view == MonitorNode::View::kTui ? 0.25 : opt.print_period;
+    const std::int64_t trend_every = std::max<std::int64_t>(1, std::llround(kTrendPeriod / s.t_step));
     std::optional<Clock::time_point> first, ended_at;
     auto last_print = Clock::now();
-    std::int64_t printed_at = 0;
+    auto rate_mark = Clock::now();
+    std::int64_t rate_steps = 0;
+    double rate = 0.0, last_t = 0.0;
+    StackedNorms last;
     int code = 0;
     std::string failure;
-    std::uint64_t held = 0, misses = 0;
     auto progress_at = Clock::now();
     std::int64_t progress_step = -1;
     std::int64_t recorded = 0;
@@ -212,16 +256,21 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         assemble(p);
         held = p.telemetry->held_commands();
         misses = p.telemetry->deadline_misses();
-        const double t = static_cast<double>(recorded) * s.t_step;
-        const StackedNorms& norms = recorder.record(recorded, t, records);
+        last_t = static_cast<double>(recorded) * s.t_step;
+        last = recorder.record(recorded, last_t, records);
+        if (recorded % trend_every == 0) trend.push_back(last.formation_error);
         ++recorded;
-        const auto now = Clock::now();
-        if (!opt.quiet && now - last_print > duration<double>(opt.print_period)) {
-          const double rate = static_cast<double>(recorded - printed_at) / duration<double>(now - last_print).count();
-          last_print = now;
-          printed_at = recorded;
-          print_line(t, norms, rate);
+      }
+      const auto now = Clock::now();
+      if (view && now - last_print > duration<double>(redraw)) {
+        const double dt = duration<double>(now - rate_mark).count();
+        if (dt > 1.0) {  // a rate over the last second, not over one redraw
+          rate = static_cast<double>(recorded - rate_steps) / dt;
+          rate_mark = now;
+          rate_steps = recorded;
         }
+        last_print = now;
+        view->draw(snapshot(last_t, last, rate));
       }
       if (recorded != progress_step) {
         progress_step = recorded;
@@ -247,7 +296,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       const bool ended = plant_seen && (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED ||
                                    plant_seen->phase() == msg::PlantPhase::PLANT_DONE);
       if (ended && !ended_at) ended_at = Clock::now();
-      if (ended && Clock::now() - *ended_at > seconds(2)) {
+      // ... counted from the later of the end and the last recorded step, so a lagging tail still lands.
+      if (ended && Clock::now() - std::max(*ended_at, progress_at) > seconds(2)) {
         if (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED) {
           code = std::string(plant_seen->message()) == "diverged" ? 3 : 1;
           failure = "plant failed: " + std::string(plant_seen->message());
@@ -259,6 +309,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         break;
       }
     }
+    if (view && recorded > 0) view->draw(snapshot(last_t, last, rate));
+    view.reset();  // leaves the full-screen view before the summary line
     const double wall = first ? duration<double>(Clock::now() - *first).count() : 0.0;
     recorder.finish(wall, code == 3, failure,
                     {{"dds", "{\"transport\": \"" + s.dds.transport + "\", \"domain\": " + std::to_string(s.dds.domain) +
@@ -289,6 +341,12 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   std::int64_t next_record = 0;
   std::optional<msg::PlantStatus> plant;
   std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
+  fdds::DataReader* agent_status_reader = nullptr;
+  std::map<int, msg::AgentStatus> agent_status;  // by UAV id, guarded by mutex
+  std::map<int, msg::AgentStatus> agents_seen;   // main thread's copy
+  std::vector<double> trend;                     // formation error every kTrendPeriod of flight
+  static constexpr double kTrendPeriod = 0.5;    // [s]
+  std::uint64_t held = 0, misses = 0;
   std::vector<UavRecord> records;
 };
 

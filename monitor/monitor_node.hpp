@@ -15,10 +15,12 @@ namespace hfc::monitor {
 
 class MonitorNode {
  public:
+  enum class View { kTui, kLine, kQuiet };
+
   struct Options {
     std::filesystem::path out_dir = "runs/dds";
-    bool quiet = false;          ///< only the final summary line
-    double print_period = 1.0;   ///< [s] console line period
+    View view = View::kLine;     ///< kTui: full-screen (a TTY); kLine: a line per period; kQuiet: the summary only
+    double print_period = 1.0;   ///< [s] line period (the TUI redraws 4 times a second)
   };
 
   MonitorNode(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> log);

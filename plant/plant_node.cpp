@@ -304,6 +304,12 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         << ", \"real_time_factor\": " << static_cast<double>(total) * s.t_step / wall << ", \"p50_us\": " << pct(0.5)
         << ", \"p99_us\": " << pct(0.99) << ", \"transport\": \"" << s.dds.transport << "\"}\n";
     }
+    // Reliable delivery needs the writer alive until its samples are acknowledged: a monitor that lags
+    // (real time, a loaded machine) would otherwise lose the last steps' telemetry.
+    if (telemetry_writer &&
+        telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
+      log->warn("telemetry not acknowledged by the monitor within 10 s");
+    for (fdds::DataWriter* w : state_writers) w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
     // Let the final samples reach every agent before the participant goes.
     const auto linger = Clock::now() + seconds(2);
     while (Clock::now() < linger && !stop) {

@@ -3,6 +3,7 @@
 #include <csignal>
 #include <cstdlib>
 
+#include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -42,6 +43,13 @@ std::shared_ptr<spdlog::logger> make_logger(const std::string& name) {
   // Under hfc_launch every line already starts with the process name.
   const char* launched = std::getenv("HFC_LAUNCHED");
   log->set_pattern(launched && *launched ? "[%H:%M:%S.%e] [%^%l%$] %v" : "[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  return log;
+}
+
+std::shared_ptr<spdlog::logger> make_file_logger(const std::string& name, const std::string& path) {
+  auto log = spdlog::basic_logger_mt(name, path, true);
+  log->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  log->flush_on(spdlog::level::info);
   return log;
 }
 

@@ -41,6 +41,9 @@ std::optional<Scenario> load(const CommonOptions& o, spdlog::logger& log);
 /// Logger named after the process ("plant", "agent-3", "monitor"), to stderr.
 std::shared_ptr<spdlog::logger> make_logger(const std::string& name);
 
+/// The same, into a file (a process whose terminal is a full-screen view).
+std::shared_ptr<spdlog::logger> make_file_logger(const std::string& name, const std::string& path);
+
 /// Installs SIGINT/SIGTERM handlers that set the returned flag.
 const std::atomic<bool>& stop_flag();
 

@@ -9,6 +9,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
   realtime           --realtime paces to wall time and reports deadline misses
   manual_agent       --only plant,monitor plus agents started by hand, as a user would
+  tui                the full-screen console under tmux (80x24, then 120x40): the real screen content
+  line_view          without a TTY the monitor prints plain lines, no escape sequences
 """
 import json
 import os
@@ -202,8 +204,71 @@ def manual_agent(bin_dir, domain):
         print("plant + monitor launched, 6 agents by hand: %d steps recorded" % s["steps"])
 
 
+def tui(bin_dir, domain):
+    import shutil
+    check(shutil.which("tmux"), "tmux is not installed")
+    with tempfile.TemporaryDirectory() as tmp:
+        tmux = ["tmux", "-L", "hfc_test_%d" % domain]  # a private server: nobody else's sessions
+        out = os.path.join(tmp, "dds")
+        cmd = "%s --config %s --duration 8 --domain %d --out %s; echo HFC_EXIT=$?; sleep 60" % (
+            os.path.join(bin_dir, "hfc_launch"), PAPER, domain, out)
+        env = dict(os.environ, TERM="xterm-256color")
+        env.pop("TMUX", None)
+        subprocess.run(tmux + ["new-session", "-d", "-s", "hfc", "-x", "80", "-y", "24", cmd], check=True, env=env)
+        try:
+            def screen():
+                return subprocess.run(tmux + ["capture-pane", "-p", "-t", "hfc"], capture_output=True, text=True).stdout
+
+            deadline, shot = time.time() + 60, ""
+            while time.time() < deadline:
+                shot = screen()
+                if ("hfc monitor" in shot and re.search(r"^[1-9]\d* steps/s", shot, re.M) and
+                        re.search(r"^\s+6\s", shot, re.M) and "ALIVE" in shot):
+                    break
+                time.sleep(0.3)
+            lines = shot.rstrip("\n").split("\n")
+            check("hfc monitor | paper | lockstep shm" in shot, "no header on screen:\n" + shot)
+            check(len(lines) <= 24 and max(len(l) for l in lines) <= 80, "does not fit 80x24:\n" + shot)
+            check(re.search(r"t\s+[0-9.]+ / 8 s \[#*\.*\]", shot), "no progress bar:\n" + shot)
+            for uav in range(1, 7):
+                check(re.search(r"^\s+%d\s+\S+e[-+]\d\d" % uav, shot, re.M), "no row for UAV %d:\n%s" % (uav, shot))
+            check("flying" in shot and "steps/s" in shot, "no status or rate:\n" + shot)
+            check(re.search(r"6->1\s+\d+\s+[0-9.]+\s+\d+\s+ALIVE", shot), "no live edge 6->1:\n" + shot)
+            check("#" in shot.split("|x_p - x_p^d| [m] (log)")[1], "no trend chart:\n" + shot)
+            print("80x24 screen:\n" + shot)
+            # A larger terminal: the view uses the width (a longer progress bar, edges in columns).
+            subprocess.run(tmux + ["resize-window", "-t", "hfc", "-x", "120", "-y", "40"], check=True)
+            time.sleep(1.0)
+            wide = screen()
+            if "HFC_EXIT" not in wide:
+                check(max(len(l) for l in wide.split("\n")) > 80, "the view did not use the wider terminal:\n" + wide)
+                check(re.search(r"edge.*edge", wide), "edges not laid out in columns at 120 wide:\n" + wide)
+            deadline = time.time() + 90
+            while time.time() < deadline and "HFC_EXIT=" not in screen():
+                time.sleep(0.5)
+            final = screen()
+            check("HFC_EXIT=0" in final, "hfc_launch did not exit 0:\n" + final)
+            check(os.path.exists(os.path.join(out, "summary.json")), "no summary.json")
+            check(os.path.exists(os.path.join(out, "processes.log")), "the other processes' output has no log")
+        finally:
+            subprocess.run(tmux + ["kill-server"], capture_output=True)
+
+
+def line_view(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "4", "--out", os.path.join(tmp, "dds")])
+        codes = procs.wait_all(120)
+        log = open(os.path.join(tmp, "launch.log")).read()
+        check(codes["launch"] == 0, "exit %s:\n%s" % (codes, log[-2000:]))
+        lines = [l for l in log.split("\n") if l.startswith("[monitor] t ")]
+        check(len(lines) >= 2, "expected a line per second, got %d:\n%s" % (len(lines), log[-2000:]))
+        check(all("steps/s" in l and "worst UAV" in l and "edges:" in l for l in lines), "lines: %s" % lines[:3])
+        check("\x1b[" not in "".join(lines), "escape sequences in line mode")
+        print("%d plain lines, e.g. %s" % (len(lines), lines[-1]))
+
+
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
-         "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent}
+         "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view}
 
 if __name__ == "__main__":
     harness.private_shm()

@@ -1,2 +1,3 @@
-hfc_unit_test(hfc_monitor_test SOURCES formation_metrics_test.cpp run_summary_test.cpp run_recorder_test.cpp
-  LIBS hfc_recorder)
+hfc_unit_test(hfc_monitor_test
+  SOURCES formation_metrics_test.cpp run_summary_test.cpp run_recorder_test.cpp console_view_test.cpp
+  LIBS hfc_recorder hfc_console)

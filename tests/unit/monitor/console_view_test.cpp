@@ -1,0 +1,51 @@
+#include "monitor/console_view.hpp"
+
+#include <cstdio>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace hfc::monitor {
+namespace {
+
+TEST(LogChart, FillsColumnsByDecadeFromTheBottom) {
+  // Axis 1e-4 .. 1e0 over 4 rows: one row per decade.  1e0 fills all 4, 1e-2 two, 1e-4 (the floor) one.
+  const auto rows = log_chart({1.0, 1e-2, 1e-4}, 3, 4, 1e-4, 1.0);
+  ASSERT_EQ(rows.size(), 4u);
+  EXPECT_EQ(rows[0], "#  ");
+  EXPECT_EQ(rows[1], "#  ");
+  EXPECT_EQ(rows[2], "## ");
+  EXPECT_EQ(rows[3], "###");
+}
+
+TEST(LogChart, KeepsTheNewestSamplesAtTheRightAndTheWorstPerColumn) {
+  // Six samples into three columns: each column shows the larger of its two samples.
+  const auto rows = log_chart({1e-4, 1.0, 1e-4, 1e-4, 1e-2, 1e-4}, 3, 4, 1e-4, 1.0);
+  EXPECT_EQ(rows[0], "#  ");
+  EXPECT_EQ(rows[3], "###");
+  EXPECT_EQ(rows[2], "# #");
+}
+
+TEST(LineView, PrintsOnePlainLineWithTheWorstUavAndEdgeStates) {
+  ConsoleSnapshot s;
+  s.t = 12.5;
+  s.duration = 120;
+  s.step_rate = 800;
+  s.realtime_factor = 0.8;
+  s.formation_error = 3.2e-3;
+  s.uavs = {{1, 1e-3, 0, 0, 0, 0, 20, UavStatus::kFlying}, {2, 5e-3, 0, 0, 0, 0, 20, UavStatus::kHeld}};
+  s.edges = {{1, 2, 800, 0.001, 0, EdgeState::kAlive}, {2, 1, 0, 3.0, 5, EdgeState::kLost}};
+  char buf[512] = {};
+  std::FILE* f = fmemopen(buf, sizeof buf, "w");
+  LineView(f).draw(s);
+  std::fclose(f);
+  const std::string line(buf);
+  EXPECT_THAT(line, testing::HasSubstr("t   12.50 / 120 s"));
+  EXPECT_THAT(line, testing::HasSubstr("worst UAV 2 (5.00e-03 m)"));
+  EXPECT_THAT(line, testing::HasSubstr("edges: 0 stale, 1 lost"));
+  EXPECT_EQ(std::count(line.begin(), line.end(), '\n'), 1);
+}
+
+}  // namespace
+}  // namespace hfc::monitor
