@@ -2,9 +2,11 @@
 add_library(hfc_agents_core
   attitude_controller.cpp
   guidance_law.cpp
+  neighbour_filter.cpp
   neural_observer.cpp
   position_controller.cpp
   smoothed_differentiator.cpp
+  uav_agent.cpp
   uav_controller.cpp
   virtual_agent.cpp)
 target_link_libraries(hfc_agents_core PUBLIC hfc_common PRIVATE hfc_warnings)

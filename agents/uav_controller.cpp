@@ -123,12 +123,19 @@ UavController::Output UavController::step(std::int64_t k, const UavState& measur
     out.fault = Fault::kNonFiniteOutput;
     return out;
   }
+  if (out.motor_forces.cwiseAbs().maxCoeff() > p_.max_motor_force) {  // actuator limit, Eq (2) forward
+    out.motor_forces = out.motor_forces.cwiseMax(-p_.max_motor_force).cwiseMin(p_.max_motor_force);
+    const Wrench w = wrench_from_motors(out.motor_forces);
+    out.thrust = w.thrust;
+    out.tau = w.tau;
+    d.motor_clipped = true;
+  }
 
   // Advance to k + 1: the observer with the applied u_i - g_bar_i (Eq 19), the virtual agent by Eq (10).
   // The known input is first order over the interval: the thrust direction turns with the
   // measured rates (holding it constant instead excites the NN mode; see NeuralObserver).
   AppliedInput known =
-      applied_input_with_rate(p_.airframe, measured.angles(), measured.rates(), g.thrust, att.tau);
+      applied_input_with_rate(p_.airframe, measured.angles(), measured.rates(), out.thrust, out.tau);
   known.value(2) -= p_.airframe.gravity;
   observer_.advance(known.value, known.rate);
   virtual_agent_.advance(va.accel, p_.t_step);

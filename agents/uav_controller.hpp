@@ -19,6 +19,7 @@
 // A restarted agent (start_step > 0) re-initialises from the measured state: x_bar = x_p, v_bar = v_p,
 // x_hat = x, v_hat = v, W_hat = 0; its differentiator delays and f_bar(t) count from start_step.
 #include <cstdint>
+#include <limits>
 #include <span>
 
 #include "agents/attitude_controller.hpp"
@@ -59,6 +60,9 @@ class UavController {
     GuidanceLaw::Params guidance;
     DifferentiatorParams differentiator;
     IntroductionFunction introduction;
+    /// Actuator limit [N]: each motor force is clipped to +-this (the plant rejects a command beyond it).
+    /// The Section 4 run peaks at 8.9 N, so the paper's closed loop never meets it.
+    double max_motor_force = std::numeric_limits<double>::infinity();
   };
 
   struct Diagnostics {
@@ -83,6 +87,7 @@ class UavController {
     bool zeta1_saturated = false;
     bool zeta2_saturated = false;
     bool guidance_floored = false;     ///< a GuidanceLaw floor was active
+    bool motor_clipped = false;        ///< a motor force met Params::max_motor_force
   };
 
   /// Why a step produced no command.
@@ -102,6 +107,10 @@ class UavController {
 
   const Params& params() const { return p_; }
   std::int64_t next_step() const { return next_step_; }
+
+  /// The observer's prediction (x_hat, v_hat) of the state at next_step(): what the agent flies on when a
+  /// measurement is lost (the observer integrates the applied input and its uncertainty estimate).
+  UavState predicted_state() const { return {observer_.state().x_hat, observer_.state().v_hat}; }
 
   /// This UAV's virtual error for step next_step().
   VirtualError virtual_error() const { return virtual_agent_.error(next_reference_); }

@@ -1,5 +1,5 @@
 # Pure math shared by every process: no DDS, no I/O.
-add_library(hfc_common formation_graph.cpp)
+add_library(hfc_common formation_graph.cpp fault_model.cpp)
 target_include_directories(hfc_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfc_common PUBLIC Eigen3::Eigen hfc_cxx_standard PRIVATE hfc_warnings)
 

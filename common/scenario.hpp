@@ -9,6 +9,7 @@
 
 #include "agents/uav_controller.hpp"
 #include "common/airframe_params.hpp"
+#include "common/fault_model.hpp"
 #include "common/formation_graph.hpp"
 #include "common/formation_reference.hpp"
 #include "plant/disturbance.hpp"
@@ -63,6 +64,7 @@ struct Scenario {
   agents::IntroductionFunction introduction;
 
   DdsConfig dds;
+  FaultsConfig faults;  ///< injected communication faults (none by default)
 
   int size() const { return static_cast<int>(uavs.size()); }
   std::int64_t total_steps() const;

@@ -1,6 +1,7 @@
 #include "common/scenario_loader.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,6 +64,128 @@ void read_observer(YamlMap m, agents::NeuralObserver::Params& p) {
   m.read_enum("activation", p.activation,
               {{"identity", O::Activation::kIdentity}, {"norm_capped", O::Activation::kNormCapped}});
   m.read("phi_max", p.phi_max, false, positive());
+  m.finish();
+}
+
+// One entry of a link's faults, read once; apply() sets only the keys the entry names, so that
+// later entries refine earlier ones ("all" first, then one edge).  `edge` allows delay_steps.
+struct FaultEntry {
+  FaultSpec value;
+  bool drop = false, p_good_bad = false, p_bad_good = false, delay = false, blackouts = false;
+
+  void apply(FaultSpec& f) const {
+    if (drop) f.drop = value.drop;
+    if (p_good_bad) f.p_good_bad = value.p_good_bad;
+    if (p_bad_good) f.p_bad_good = value.p_bad_good;
+    if (delay) f.delay_steps = value.delay_steps;
+    if (blackouts) f.blackouts = value.blackouts;
+  }
+};
+
+FaultEntry read_fault_entry(YamlMap& m, bool edge) {
+  FaultEntry e;
+  e.drop = m.has("drop");
+  m.read("drop", e.value.drop, false, in_range(0.0, 1.0));
+  e.p_good_bad = m.has("p_good_bad");
+  m.read("p_good_bad", e.value.p_good_bad, false, in_range(0.0, 1.0));
+  e.p_bad_good = m.has("p_bad_good");
+  m.read("p_bad_good", e.value.p_bad_good, false, [](const double& v) -> std::optional<std::string> {
+    if (v > 0.0 && v <= 1.0) return std::nullopt;
+    return "must be in (0, 1]";
+  });
+  if (edge) {
+    e.delay = m.has("delay_steps");
+    int delay = 0;
+    m.read("delay_steps", delay, false, int_at_least(0));
+    e.value.delay_steps = delay;
+  }
+  e.blackouts = m.has("blackouts");
+  Eigen::MatrixXd w;
+  if (m.read_matrix("blackouts", w, -1, 2, false)) {
+    for (Eigen::Index r = 0; r < w.rows(); ++r) {
+      if (!(w(r, 0) < w(r, 1)) || w(r, 0) < 0.0)
+        m.report("blackouts", "window " + std::to_string(r) + " must be [t0, t1) with 0 <= t0 < t1");
+      e.value.blackouts.emplace_back(w(r, 0), w(r, 1));
+    }
+  }
+  return e;
+}
+
+void read_faults(YamlMap m, Scenario& s) {
+  FaultsConfig& f = s.faults;
+  std::int64_t seed = static_cast<std::int64_t>(f.seed);
+  m.read("seed", seed);
+  f.seed = static_cast<std::uint64_t>(seed);
+  m.read("stale_after", f.stale_after, false, positive());
+  m.read("command_timeout", f.command_timeout, false, positive());
+  m.read("resync_after", f.resync_after, false, positive());
+  m.read_enum("failsafe", f.failsafe, {{"hover", Failsafe::kHover}, {"cut", Failsafe::kCutMotors}});
+  m.read("max_motor_force", f.max_motor_force, false, positive());
+  const int n = s.size();
+  for (YamlMap e : m.list("edges")) {
+    std::string which;
+    e.read("edge", which, true);
+    std::vector<std::pair<int, int>> targets;
+    if (which == "all") {
+      for (int i = 0; s.graph && i < n; ++i)
+        for (const InNeighbour& nb : s.graph->in_neighbours(i)) targets.emplace_back(nb.index + 1, i + 1);
+    } else if (which.size() > 3 && (which.starts_with("*->") || which.ends_with("->*"))) {
+      const bool into = which.starts_with("*->");  // "*->i": every edge into i; "j->*": every edge out of j
+      int id = 0;
+      try {
+        size_t used = 0;
+        id = std::stoi(into ? which.substr(3) : which.substr(0, which.size() - 3), &used);
+        if (used != which.size() - 3) id = 0;
+      } catch (const std::exception&) {
+        id = 0;
+      }
+      if (id < 1 || id > n) {
+        e.report("edge", "'" + which + "' must name a UAV id in 1.." + std::to_string(n));
+      } else {
+        for (int i = 0; s.graph && i < n; ++i)
+          for (const InNeighbour& nb : s.graph->in_neighbours(i))
+            if ((into && i + 1 == id) || (!into && nb.index + 1 == id)) targets.emplace_back(nb.index + 1, i + 1);
+      }
+    } else if (!which.empty()) {
+      int from = 0, to = 0;
+      char arrow[3] = {};
+      if (std::sscanf(which.c_str(), "%d%2[->]%d", &from, arrow, &to) != 3 || std::string(arrow) != "->") {
+        e.report("edge", "must be \"all\", \"j->i\" (UAV i receives from UAV j), \"*->i\" or \"j->*\", got '" + which + "'");
+      } else if (from < 1 || from > n || to < 1 || to > n || !s.graph || !(s.graph->adjacency()(to - 1, from - 1) > 0.0)) {
+        e.report("edge", "'" + which + "' is not an edge of the graph (a_" + std::to_string(to) + std::to_string(from) +
+                             " must be > 0)");
+      } else {
+        targets.emplace_back(from, to);
+      }
+    }
+    const FaultEntry entry = read_fault_entry(e, true);
+    for (const auto& t : targets) entry.apply(f.edges[t]);
+    e.finish();
+  }
+  for (YamlMap u : m.list("uavs")) {
+    std::string which;
+    u.read("uav", which, true);
+    std::vector<int> ids;
+    if (which == "all") {
+      for (int i = 1; i <= n; ++i) ids.push_back(i);
+    } else if (!which.empty()) {
+      try {
+        const int id = std::stoi(which);
+        if (id < 1 || id > n) throw std::out_of_range(which);
+        ids.push_back(id);
+      } catch (const std::exception&) {
+        u.report("uav", "must be \"all\" or a UAV id in 1.." + std::to_string(n) + ", got '" + which + "'");
+      }
+    }
+    for (const char* link : {"command", "state"}) {
+      if (!u.has(link)) continue;
+      YamlMap l = u.map(link);
+      const FaultEntry entry = read_fault_entry(l, false);
+      for (int id : ids) entry.apply((std::string(link) == "command" ? f.command_links : f.state_links)[id]);
+      l.finish();
+    }
+    u.finish();
+  }
   m.finish();
 }
 
@@ -239,6 +362,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
       d.report("edge_lost_after", "must be greater than dds.edge_stale_after");
     d.finish();
   }
+  read_faults(top.map("faults"), s);
   top.finish();
 
   for (UavConfig& u : s.uavs) u.airframe.gravity = s.gravity;

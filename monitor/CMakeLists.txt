@@ -1,5 +1,5 @@
 # Formation metrics and run summary (pure).
-add_library(hfc_monitor_core formation_metrics.cpp run_summary.cpp)
+add_library(hfc_monitor_core formation_metrics.cpp run_summary.cpp fault_report.cpp)
 target_link_libraries(hfc_monitor_core PUBLIC hfc_common PRIVATE hfc_warnings)
 
 # timeseries.csv and summary.json, written the same way by every runner.

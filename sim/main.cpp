@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (tty) std::printf("\r%*s\r", 70, "");
-    recorder.finish(wall, diverged, failure);
+    recorder.finish(wall, diverged, failure, {{"faults", sim.fault_report().to_json()}});
     const auto r = recorder.summary().result();
     const double sim_time = static_cast<double>(r.steps) * s.t_step;
     if (diverged) {

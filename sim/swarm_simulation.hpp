@@ -1,17 +1,25 @@
 #pragma once
 // The whole closed loop in one process, with no DDS: the reference the multi-process DDS run must
-// equal.  Each step follows the lockstep protocol of UavController:
+// equal, with or without injected faults.  Each step follows the lockstep protocol of UavController:
 //   1. every agent's virtual error for step k is collected (it was known at the end of step k-1);
-//   2. each agent runs step k on the plant's state at t_k and its in-neighbours' errors;
-//   3. the plant integrates [t_k, t_{k+1}] with every UAV's motor forces.
+//   2. each agent gets the plant's state at t_k, or, when the state link drops it, flies on its
+//      observer's prediction; its in-neighbours' errors pass its NeighbourFilter (drops, delays,
+//      staleness); it runs step k;
+//   3. the CommandArbiter decides what the plant applies (the command, a held one, the failsafe), and
+//      the plant integrates [t_k, t_{k+1}].
+// The agent adapter, the plant adapter and this class use the same FaultModel, NeighbourFilter and
+// CommandArbiter, so the DDS run decides exactly as this one does.
 #include <cstdint>
+#include <deque>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "agents/uav_controller.hpp"
+#include "agents/uav_agent.hpp"
 #include "common/scenario.hpp"
+#include "monitor/fault_report.hpp"
 #include "monitor/uav_record.hpp"
+#include "plant/command_arbiter.hpp"
 #include "plant/swarm_plant.hpp"
 
 namespace hfc::sim {
@@ -28,16 +36,27 @@ class SwarmSimulation {
   /// Returns false with a message when the loop diverged (non-finite command or state).
   bool step(std::span<monitor::UavRecord> records, std::string& failure);
 
+  /// Every injected event so far, and the plant's rejections.
+  monitor::FaultReport fault_report() const;
+
  private:
   const Scenario& scenario_;
   plant::SwarmPlant plant_;
-  std::vector<agents::UavController> controllers_;
-  std::vector<agents::VirtualError> errors_;
-  std::vector<agents::NeighbourError> neighbours_;
-  std::vector<Vec4> commands_;
+  plant::CommandArbiter arbiter_;
+  std::vector<agents::UavAgent> agents_;
+  std::vector<std::deque<agents::VirtualError>> history_;  ///< per UAV, the errors of the last steps
+  std::int64_t history_depth_ = 1;
+  std::vector<Vec4> applied_;
+  std::vector<char> fresh_;  ///< the plant applied UAV i's own command last step
 };
 
 /// Fills the controller-side fields of a record from a step's output.
 void fill_record(const agents::UavController::Output& out, monitor::UavRecord& r);
+
+/// A record shows what the plant applied: when it was not the agent's command (held, failsafe), the
+/// thrust, torques and motor forces come from the applied forces through Eq (2).
+void show_applied(const Vec4& applied, monitor::UavStatus status, monitor::UavRecord& r);
+
+monitor::UavStatus status_of(plant::CommandMode m);
 
 }  // namespace hfc::sim
