@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -16,7 +17,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/spdlog.h>
 
-#include "agents/uav_controller.hpp"
+#include "agents/uav_agent.hpp"
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/topic_names.hpp"
@@ -35,8 +36,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         index(options.uav_id - 1),
         log(std::move(logger)),
         participant(scenario.dds, scenario.size(), "agent-" + std::to_string(options.uav_id)),
-        controller(scenario.controller_params(index), scenario.initial_state(index)),
         neighbours(scenario.graph->in_neighbours(index)) {
+    agent.emplace(scenario, index, scenario.initial_state(index));
     for (int j = 0; j < scenario.size(); ++j)
       for (const InNeighbour& nb : scenario.graph->in_neighbours(j))
         if (nb.index == index) ++out_degree;
@@ -50,6 +51,13 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     plant_status_reader = participant.reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
     errors.resize(neighbours.size());
     edge_stats.resize(neighbours.size());
+    edge_dds = std::vector<EdgeDds>(neighbours.size());
+    lost.assign(neighbours.size(), 0);
+    timeouts.assign(neighbours.size(), 0);
+    for (const InNeighbour& nb : neighbours) {
+      const auto it = scenario.faults.edges.find({nb.index + 1, opt.uav_id});
+      if (it != scenario.faults.edges.end()) max_delay = std::max(max_delay, it->second.delay_steps);
+    }
     // Readers only for in-neighbours: the graph decides who listens to whom.
     for (const InNeighbour& n : neighbours)
       error_readers.push_back(
@@ -73,7 +81,30 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     return r;
   }
 
-  // ---- listener (DDS threads): only wakes the main thread ----
+  // ---- listener (DDS threads): only records and wakes the main thread ----
+  int edge_of(const fdds::DataReader* reader) const {
+    for (size_t j = 0; j < error_readers.size(); ++j)
+      if (error_readers[j] == reader) return static_cast<int>(j);
+    return -1;
+  }
+
+  void on_requested_deadline_missed(fdds::DataReader* reader, const fdds::RequestedDeadlineMissedStatus&) override {
+    const int j = edge_of(reader);
+    if (j >= 0) edge_dds[static_cast<size_t>(j)].deadline_missed.store(true, std::memory_order_release);
+  }
+
+  void on_liveliness_changed(fdds::DataReader* reader, const fdds::LivelinessChangedStatus& st) override {
+    const int j = edge_of(reader);
+    if (j < 0) return;
+    edge_dds[static_cast<size_t>(j)].alive.store(st.alive_count > 0, std::memory_order_release);
+    edge_dds[static_cast<size_t>(j)].ever_alive.store(true, std::memory_order_release);
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      woken = true;
+    }
+    cv.notify_one();
+  }
+
   void on_data_available(fdds::DataReader* reader) override {
     // A neighbour's error usually arrives while this agent waits for its state: it is drained then,
     // without a wake-up of its own.  Only a main thread that waits for errors is woken by one.
@@ -92,6 +123,10 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     if (running && Clock::now() - last_status > std::chrono::milliseconds(500)) {
       last_status = Clock::now();
       publish_status(msg::AgentPhase::AGENT_RUNNING);  // keeps edge health current while waiting
+    }
+    if (Clock::now() - last_assert > std::chrono::milliseconds(200)) {
+      last_assert = Clock::now();
+      error_writer->assert_liveliness();  // waiting is not dying (MANUAL_BY_TOPIC, hfc_error profile)
     }
     {
       std::unique_lock<std::mutex> lock(mutex);
@@ -120,9 +155,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         errors[j][m.step()] = VirtualError{dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
         EdgeStats& e = edge_stats[j];
         e.note(m.step());
+        edge_dds[j].deadline_missed.store(false, std::memory_order_release);
+        if (lost[j]) {
+          lost[j] = 0;
+          log->info("UAV {} is back (virtual error of step {})", neighbours[j].index + 1, m.step());
+        }
         // The repeated previous step fills a gap left by a lost sample (and is identical otherwise).
         if (m.has_previous() && dds::all_finite(m.previous_delta_x_bar()) && dds::all_finite(m.previous_delta_v_bar()) &&
-            !errors[j].count(m.step() - 1) && m.step() - 1 >= controller.next_step()) {
+            !errors[j].count(m.step() - 1) && m.step() - 1 >= agent->next_step() - max_delay) {
           errors[j][m.step() - 1] =
               VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
           e.recovered(m.step() - 1);
@@ -199,16 +239,26 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       const double age = e.received ? std::chrono::duration<double>(now - e.last_rx).count() : 1e9;
       h.age_s(e.received ? age : -1.0);
       h.received(e.received);
-      h.drops(e.drops());
-      h.state(age < s.dds.edge_stale_after  ? msg::EdgeState::EDGE_ALIVE
-              : age < s.dds.edge_lost_after ? msg::EdgeState::EDGE_STALE
-                                            : msg::EdgeState::EDGE_LOST);
+      const NeighbourFilter::EdgeCounts c = agent->neighbours().counts(j);
+      h.drops(e.drops() + c.injected.dropped());
+      h.state(edge_state(j, age));
+      h.injected_iid(c.injected.dropped_iid);
+      h.injected_burst(c.injected.dropped_burst);
+      h.injected_blackout(c.injected.dropped_blackout);
+      h.stale_steps(c.stale_steps);
+      h.timeouts(timeouts[j]);
       st.edges().push_back(h);
     }
+    const UavAgent::Counts a = agent->counts();
+    st.state_link().injected_iid(a.state_injected.dropped_iid);
+    st.state_link().injected_burst(a.state_injected.dropped_burst);
+    st.state_link().injected_blackout(a.state_injected.dropped_blackout);
+    st.state_link().predicted_steps(a.predicted_steps);
+    st.state_link().resyncs(a.resyncs);
     st.uav_id(static_cast<uint16_t>(opt.uav_id));
     st.phase(phase);
-    st.next_step(controller.next_step());
-    st.start_step(0);
+    st.next_step(agent->next_step());
+    st.start_step(start_step);
     st.steps(steps);
     st.invalid_inputs(invalid_inputs);
     st.pid(static_cast<int64_t>(::getpid()));
@@ -216,12 +266,12 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   }
 
   void publish_error() {
-    const VirtualError e = controller.virtual_error();
-    const bool continues = error_sample.step() + 1 == controller.next_step() && published_error;
+    const VirtualError e = agent->virtual_error();
+    const bool continues = error_sample.step() + 1 == agent->next_step() && published_error;
     error_sample.has_previous(continues);
     error_sample.previous_delta_x_bar(error_sample.delta_x_bar());
     error_sample.previous_delta_v_bar(error_sample.delta_v_bar());
-    error_sample.step(controller.next_step());
+    error_sample.step(agent->next_step());
     dds::put<3>(error_sample.delta_x_bar(), e.delta_x_bar);
     dds::put<3>(error_sample.delta_v_bar(), e.delta_v_bar);
     published_error = true;
@@ -258,24 +308,50 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     dds::write(diag_writer, diag, *log);
   }
 
-  /// Neighbour errors for step k: lockstep requires each one; real time takes the newest <= k.
-  /// Returns false while something is missing.
-  bool gather(std::int64_t k, bool lockstep) {
-    gathered.clear();
+  /// ALIVE / STALE / LOST of in-edge j: DDS liveliness and deadline first, the sample age as a fallback.
+  msg::EdgeState edge_state(size_t j, double age_s) const {
+    const EdgeDds& d = edge_dds[j];
+    if ((d.ever_alive.load(std::memory_order_acquire) && !d.alive.load(std::memory_order_acquire)) ||
+        age_s >= s.dds.edge_lost_after)
+      return msg::EdgeState::EDGE_LOST;
+    if (d.deadline_missed.load(std::memory_order_acquire) || age_s >= s.dds.edge_stale_after)
+      return msg::EdgeState::EDGE_STALE;
+    return msg::EdgeState::EDGE_ALIVE;
+  }
+
+  /// Neighbour j's error is not worth waiting for: its writer is not alive, or it timed out before and
+  /// has sent nothing since.
+  bool gone(size_t j) const {
+    const EdgeDds& d = edge_dds[j];
+    return lost[j] || (d.ever_alive.load(std::memory_order_acquire) && !d.alive.load(std::memory_order_acquire));
+  }
+
+  /// Delivers the neighbour errors step k wants (NeighbourFilter::want) that are here.  Lockstep: returns
+  /// false while one is missing that is neither an injected drop nor from a neighbour that is gone.
+  /// Real time takes the newest error <= the wanted step and never waits.
+  bool gather(std::int64_t k, bool lockstep, const std::vector<NeighbourFilter::Want>& wants,
+              std::vector<char>& delivered) {
+    bool complete = true;
+    NeighbourFilter& f = agent->neighbours();
     for (size_t j = 0; j < neighbours.size(); ++j) {
+      const NeighbourFilter::Want& w = wants[j];
       auto& m = errors[j];
-      while (!m.empty() && m.begin()->first < k - 1) m.erase(m.begin());  // old steps are never needed again
-      auto it = m.upper_bound(k);
-      if (lockstep) {
-        auto exact = m.find(k);
-        if (exact == m.end()) return false;
-        gathered.push_back({neighbours[j].weight, exact->second});
-      } else {
-        if (it == m.begin()) continue;  // nothing yet: drops out of Eq (14) for this step
-        gathered.push_back({neighbours[j].weight, std::prev(it)->second});
+      while (!m.empty() && m.begin()->first < k - max_delay - 1) m.erase(m.begin());  // never needed again
+      if (w.step < 0 || w.dropped || delivered[j]) continue;
+      auto exact = m.find(w.step);
+      if (exact != m.end()) {
+        f.deliver(j, w.step, exact->second);
+        delivered[j] = 1;
+        continue;
       }
+      if (!lockstep) {
+        auto it = m.upper_bound(w.step);
+        if (it != m.begin()) f.deliver(j, std::prev(it)->first, std::prev(it)->second);
+        continue;
+      }
+      if (!gone(j)) complete = false;
     }
-    return true;
+    return complete;
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -294,17 +370,31 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       wait_and_drain();
     }
     if (stop) return 130;
-    publish_error();  // step 0: every out-neighbour is matched, so none misses it
+    // A plant that already runs means this agent (re)joins a flying swarm: it starts from the first
+    // state it gets, and waits for no neighbour until that neighbour's errors arrive.
+    const auto settle = Clock::now() + milliseconds(200);
+    while (plant_phase == msg::PlantPhase::PLANT_WAITING && Clock::now() < settle && !stop) wait_and_drain();
+    const bool joining = plant_phase == msg::PlantPhase::PLANT_RUNNING;
+    if (joining) {
+      lost.assign(neighbours.size(), 1);
+      log->info("the plant is running: rejoining the swarm");
+    } else {
+      publish_error();  // step 0: every out-neighbour is matched, so none misses it
+    }
     publish_status(msg::AgentPhase::AGENT_READY);
     log->info("ready: {} in-neighbour(s), transport {}", neighbours.size(), participant.profile());
 
     last_status = Clock::now();
     running = true;
+    std::vector<NeighbourFilter::Want> wants(neighbours.size());
+    std::vector<char> delivered(neighbours.size());
+    bool first = true;
     while (!stop) {
-      const auto state_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
+      // A restarted agent may wait up to the ready timeout for its first state; later, the step timeout.
+      const auto state_deadline = Clock::now() + duration<double>(first ? s.dds.ready_timeout : s.dds.step_timeout);
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
         if (Clock::now() > state_deadline) {
-          log->error("no state for step {} from the plant within {:.1f} s", controller.next_step(), s.dds.step_timeout);
+          log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(), s.dds.step_timeout);
           publish_status(msg::AgentPhase::AGENT_FAILED);
           return 4;
         }
@@ -329,41 +419,55 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         return 0;
       }
       const std::int64_t k = st.step();
-      if (st.uav_id() != opt.uav_id || k != controller.next_step() || !dds::all_finite(st.x()) ||
-          !dds::all_finite(st.v())) {
+      if (st.uav_id() != opt.uav_id || !dds::all_finite(st.x()) || !dds::all_finite(st.v()) ||
+          (!(first && joining) && k != agent->next_step())) {
         ++invalid_inputs;
-        log->warn("rejected a state sample (uav {}, step {}, expected step {})", st.uav_id(), k, controller.next_step());
+        log->warn("rejected a state sample (uav {}, step {}, expected step {})", st.uav_id(), k, agent->next_step());
         continue;
       }
-      const auto error_deadline = Clock::now() + duration<double>(s.dds.step_timeout);
+      UavState measured;
+      measured.x = dds::get<6>(st.x());
+      measured.v = dds::get<6>(st.v());
+      if (first && joining && k != agent->next_step()) {
+        // Re-initialise from the measured state at step k: the virtual agent at the measured position,
+        // W_hat = 0 (UavAgent).  The injected decisions of earlier steps are replayed, not repeated.
+        agent.emplace(s, index, measured, k);
+        start_step = k;
+        publish_error();  // for step k, late for the neighbours (they no longer wait for this UAV)
+        log->info("rejoined at step {} (t = {:.3f} s) from x = [{:.2f}, {:.2f}, {:.2f}] m", k, st.t(), measured.x(0),
+                  measured.x(1), measured.x(2));
+      }
+      first = false;
+      for (size_t j = 0; j < neighbours.size(); ++j) {
+        wants[j] = agent->neighbours().want(j, k);
+        delivered[j] = 0;
+      }
+      // Wait for neighbours at most half the step timeout, so that the plant, which waits the whole
+      // step timeout for this UAV's command, never gives up on a live agent that waited for a dead one.
+      const auto error_deadline = Clock::now() + duration<double>(0.5 * s.dds.step_timeout);
       waiting_for_errors.store(true, std::memory_order_release);
       drain();  // an error may have arrived between the last drain and the flag
-      while (!gather(k, lockstep) && !stop) {
+      while (!gather(k, lockstep, wants, delivered) && !stop) {
         if (Clock::now() > error_deadline) {
-          std::ostringstream why;
           for (size_t j = 0; j < neighbours.size(); ++j) {
-            fdds::SampleLostStatus lost;
-            fdds::SampleRejectedStatus rejected;
-            error_readers[j]->get_sample_lost_status(lost);
-            error_readers[j]->get_sample_rejected_status(rejected);
-            why << " UAV " << neighbours[j].index + 1 << ": holds steps";
-            for (const auto& [step, e] : errors[j]) why << " " << step;
-            why << ", DDS lost " << lost.total_count << ", rejected " << rejected.total_count << " (last reason "
-                << static_cast<int>(rejected.last_reason) << ");";
+            if (delivered[j] || wants[j].dropped || wants[j].step < 0 || gone(j)) continue;
+            fdds::SampleLostStatus dds_lost;
+            error_readers[j]->get_sample_lost_status(dds_lost);
+            log->warn("step {}: no virtual error of step {} from UAV {} within {:.1f} s (DDS lost {}); "
+                      "not waiting for it until it sends again",
+                      k, wants[j].step, neighbours[j].index + 1, 0.5 * s.dds.step_timeout, dds_lost.total_count);
+            lost[j] = 1;
+            ++timeouts[j];
           }
-          log->error("step {}: no virtual error from every in-neighbour within {:.1f} s:{}", k, s.dds.step_timeout,
-                     why.str());
-          publish_status(msg::AgentPhase::AGENT_FAILED);
-          return 4;
+          continue;
         }
         wait_and_drain();
       }
       waiting_for_errors.store(false, std::memory_order_release);
       if (stop) break;
-      UavState measured;
-      measured.x = dds::get<6>(st.x());
-      measured.v = dds::get<6>(st.v());
-      const UavController::Output out = controller.step(k, measured, gathered);
+      const bool state_lost = agent->state_dropped(k);
+      const UavController::Output out =
+          agent->step(k, state_lost ? nullptr : &measured, state_lost || k == start_step || st.command_applied());
       if (!out.valid) {
         ++invalid_inputs;
         log->error("step {}: no valid command (fault {})", k, static_cast<int>(out.fault));
@@ -385,7 +489,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   int index;
   std::shared_ptr<spdlog::logger> log;
   dds::Participant participant;
-  UavController controller;
+  std::optional<UavAgent> agent;
   std::vector<InNeighbour> neighbours;
   int out_degree = 0;  ///< UAVs that receive from this one
 
@@ -405,7 +509,15 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   std::vector<std::map<std::int64_t, VirtualError>> errors;  // per in-neighbour, by step
   std::vector<EdgeStats> edge_stats;                          // per in-neighbour
   msg::PlantPhase plant_phase = msg::PlantPhase::PLANT_WAITING;
-  std::vector<NeighbourError> gathered;
+  struct EdgeDds {  // written by the listener
+    std::atomic<bool> alive{true}, ever_alive{false}, deadline_missed{false};
+  };
+  std::vector<EdgeDds> edge_dds;                       // per in-neighbour
+  std::vector<char> lost;                              // per in-neighbour: timed out, not waited for
+  std::vector<std::uint64_t> timeouts;                 // per in-neighbour
+  std::int64_t max_delay = 0;                          // longest injected delay on an in-edge [steps]
+  std::int64_t start_step = 0;
+  Clock::time_point last_assert{};
   std::uint64_t steps = 0;
   std::uint64_t invalid_inputs = 0;
   std::uint64_t recovered_errors = 0;

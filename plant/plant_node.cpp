@@ -19,6 +19,7 @@
 #include "common/dds/topic_names.hpp"
 #include "common/dds/write.hpp"
 #include "idl/hfcPubSubTypes.h"
+#include "plant/command_arbiter.hpp"
 #include "plant/swarm_plant.hpp"
 
 namespace hfc::plant {
@@ -34,9 +35,14 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         n(scenario.size()),
         participant(scenario.dds, scenario.size(), "plant"),
         plant(scenario),
+        arbiter(scenario),
         commands(static_cast<size_t>(n)),
+        agent_prefix(static_cast<size_t>(n)),
+        agent_seen(static_cast<size_t>(n)),
+        lost(static_cast<size_t>(n), 0),
+        dropped(static_cast<size_t>(n), 0),
+        fresh(static_cast<size_t>(n), 1),
         agent_phase(static_cast<size_t>(n), -1),
-        held(static_cast<size_t>(n)),
         applied(static_cast<size_t>(n)) {
     using namespace hfc::msg;
     for (int i = 0; i < n; ++i)
@@ -47,10 +53,6 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     command_reader = participant.reader<MotorCommandPubSubType>(dds::kCommandTopic, dds::kLockstepProfile);
     agent_status_reader = participant.reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
     // Before any command: the hover split m g / 4 per motor (also the real-time hold value).
-    for (int i = 0; i < n; ++i) {
-      const auto& a = s.uavs[static_cast<size_t>(i)].airframe;
-      held[static_cast<size_t>(i)] = Vec4::Constant(a.mass * a.gravity / 4.0);
-    }
     telemetry.uavs().resize(static_cast<size_t>(n));
     for (fdds::DataReader* r : {command_reader, agent_status_reader}) r->set_listener(this);
   }
@@ -80,30 +82,42 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   }
 
   /// Takes every available command.  Must not be called with `mutex` held.
-  std::vector<msg::MotorCommand> take_commands() {
-    std::vector<msg::MotorCommand> taken;
+  using Taken = std::vector<std::pair<msg::MotorCommand, eprosima::fastrtps::rtps::GuidPrefix_t>>;
+  Taken take_commands() {
+    Taken taken;
     fdds::SampleInfo info;
     for (msg::MotorCommand m; command_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-      if (info.valid_data) taken.push_back(m);
+      if (info.valid_data) taken.emplace_back(m, info.sample_identity.writer_guid().guidPrefix);
     return taken;
   }
 
   /// Validates and files taken commands.  Caller holds the mutex.
-  void merge(const std::vector<msg::MotorCommand>& taken) {
-    for (const msg::MotorCommand& m : taken) {
-      const int i = m.uav_id() - 1;
-      if (i < 0 || i >= n || !dds::all_finite(m.motor_forces()) || m.step() < current_step) {
+  /// Validates each command (CommandArbiter, and the writer: a command for UAV i must come from the
+  /// participant that announced itself as agent i); keeps the valid ones by step.  Under the mutex.
+  void merge(const Taken& taken) {
+    using R = CommandArbiter::Reject;
+    for (const auto& [m, prefix] : taken) {
+      const int id = m.uav_id();
+      R r = arbiter.validate(id, m.step(), dds::get<4>(m.motor_forces()), current_step);
+      if (r == R::kNone && agent_prefix[static_cast<size_t>(id - 1)] != prefix) r = R::kImpostor;
+      if (r != R::kNone) {
+        arbiter.count_reject(r);
         ++rejected;
+        if (rejected_logged++ < 20)
+          log->warn("rejected a command for UAV {} step {} (plant at step {}): {}", id, m.step(), current_step,
+                    CommandArbiter::name(r));
         continue;
       }
-      commands[static_cast<size_t>(i)][m.step()] = dds::get<4>(m.motor_forces());
+      if (dropped[static_cast<size_t>(id - 1)]) continue;  // an injected loss: it never arrived
+      commands[static_cast<size_t>(id - 1)][m.step()] = dds::get<4>(m.motor_forces());
     }
   }
 
   /// Caller holds the mutex.
+  /// Every command step k waits for is in: not for an injected drop, nor for an agent marked lost.
   bool commands_complete(std::int64_t k) const {
-    for (const auto& c : commands)
-      if (!c.count(k)) return false;
+    for (size_t i = 0; i < commands.size(); ++i)
+      if (!dropped[i] && !lost[i] && !commands[i].count(k)) return false;
     return true;
   }
 
@@ -127,7 +141,25 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     for (msg::AgentStatus m; agent_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
       if (!info.valid_data) continue;
       const int i = m.uav_id() - 1;
-      if (i >= 0 && i < n) agent_phase[static_cast<size_t>(i)] = static_cast<int>(m.phase());
+      if (i < 0 || i >= n) continue;
+      const auto prefix = info.sample_identity.writer_guid().guidPrefix;
+      const auto ui = static_cast<size_t>(i);
+      const auto now = Clock::now();
+      std::lock_guard<std::mutex> lock(mutex);
+      if (agent_prefix[ui] != prefix) {
+        // A second participant claiming UAV i: accepted only once the first one is silent (a restart).
+        const bool first_gone = agent_phase[ui] < 0 || agent_phase[ui] == static_cast<int>(msg::AgentPhase::AGENT_DONE) ||
+                                agent_phase[ui] == static_cast<int>(msg::AgentPhase::AGENT_FAILED) ||
+                                now - agent_seen[ui] > std::chrono::duration<double>(s.dds.edge_lost_after);
+        if (!first_gone) {
+          ++impostor_status;
+          continue;
+        }
+        if (agent_phase[ui] >= 0) log->info("UAV {}: a new agent process (pid {}) takes over", i + 1, m.pid());
+        agent_prefix[ui] = prefix;
+      }
+      agent_seen[ui] = now;
+      agent_phase[ui] = static_cast<int>(m.phase());
     }
   }
 
@@ -168,6 +200,23 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     st.realtime(s.dds.realtime);
     st.rate_factor(s.dds.rate_factor);
     st.message(message.substr(0, 255));
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      for (int i = 0; i < n; ++i) {
+        const CommandArbiter::UavCounts c = arbiter.counts(i);
+        msg::CommandLinkCounts l;
+        l.uav_id(static_cast<uint16_t>(i + 1));
+        l.injected_iid(c.injected.dropped_iid);
+        l.injected_burst(c.injected.dropped_burst);
+        l.injected_blackout(c.injected.dropped_blackout);
+        l.held(c.held);
+        l.failsafe(c.failsafe);
+        l.lost(lost[static_cast<size_t>(i)] != 0);
+        st.commands().push_back(l);
+      }
+      for (int r = 0; r < CommandArbiter::kRejectReasons; ++r)
+        st.rejected()[static_cast<size_t>(r)] = arbiter.rejected(static_cast<CommandArbiter::Reject>(r));
+    }
     dds::write(status_writer, st, *log);
   }
 
@@ -178,6 +227,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     for (int i = 0; i < n; ++i) {
       const UavState& x = plant.state(i);
       state.uav_id(static_cast<uint16_t>(i + 1));
+      state.command_applied(fresh[static_cast<size_t>(i)] != 0);
       dds::put<6>(state.x(), x.x);
       dds::put<6>(state.v(), x.v);
       dds::write(state_writers[static_cast<size_t>(i)], state, *log);
@@ -233,10 +283,12 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       {
         std::lock_guard<std::mutex> lock(mutex);
         current_step = k;
+        // Injected command-link losses of step k are decisions: nobody waits for those commands.
+        for (int i = 0; i < n; ++i) dropped[static_cast<size_t>(i)] = arbiter.command_dropped(i, k);
       }
       const auto step_start = Clock::now();
       publish_states(false);
-      // Collect every command for step k.
+      // Lockstep waits for every live agent, at most step_timeout; real time until the step's end.
       const Clock::time_point deadline = lockstep ? Clock::now() + duration_cast<Clock::duration>(duration<double>(s.dds.step_timeout))
                                      : t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1));
       {
@@ -249,26 +301,34 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         std::lock_guard<std::mutex> lock(mutex);
         std::ostringstream late;
         for (int i = 0; i < n; ++i) {
-          auto& c = commands[static_cast<size_t>(i)];
+          const auto ui = static_cast<size_t>(i);
+          auto& c = commands[ui];
           auto it = c.find(k);
-          if (it != c.end()) {
-            applied[static_cast<size_t>(i)] = held[static_cast<size_t>(i)] = it->second;
-            modes[static_cast<size_t>(i)] = msg::UavMode::UAV_FLYING;
-          } else {
-            late << " " << i + 1;
-            applied[static_cast<size_t>(i)] = held[static_cast<size_t>(i)];
-            modes[static_cast<size_t>(i)] = msg::UavMode::UAV_HELD;
-            ++held_count;
+          const bool got = it != c.end();
+          if (got && lost[ui]) {
+            lost[ui] = 0;
+            log->info("step {}: UAV {} sends commands again", k, i + 1);
           }
+          if (!got && !dropped[ui] && !lost[ui]) {
+            late << " " << i + 1;
+            if (lockstep) lost[ui] = 1;  // a dead or cut-off agent: stop waiting for it
+          }
+          const CommandArbiter::Applied a = arbiter.resolve(i, k, got ? &it->second : nullptr);
+          applied[ui] = a.motor_forces;
+          fresh[ui] = a.mode == CommandMode::kFresh;
+          modes[ui] = a.mode == CommandMode::kFresh  ? msg::UavMode::UAV_FLYING
+                      : a.mode == CommandMode::kHeld ? msg::UavMode::UAV_HELD
+                                                     : msg::UavMode::UAV_FAILSAFE;
+          if (a.mode != CommandMode::kFresh) ++held_count;
           c.erase(c.begin(), c.upper_bound(k));
         }
         if (!late.str().empty()) {
-          if (lockstep) {
-            log->error("step {}: no command within {:.1f} s from UAV(s){}", k, s.dds.step_timeout, late.str());
-            publish_status(msg::PlantPhase::PLANT_FAILED, "lost UAV(s)" + late.str());
-            return 4;
-          }
-          ++deadline_misses;
+          if (lockstep)
+            log->warn("step {}: no command within {:.1f} s from UAV(s){}; holding, then the failsafe after {:.1f} s, "
+                      "and not waiting for them until they send again",
+                      k, s.dds.step_timeout, late.str(), s.faults.command_timeout);
+          else
+            ++deadline_misses;
         }
       }
       round_trip_us.push_back(static_cast<float>(duration<double, std::micro>(Clock::now() - step_start).count()));
@@ -328,6 +388,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   int n;
   dds::Participant participant;
   SwarmPlant plant;
+  CommandArbiter arbiter;  // guarded by `mutex` (validation runs in the listener)
 
   std::vector<fdds::DataWriter*> state_writers;
   fdds::DataWriter* telemetry_writer = nullptr;
@@ -339,9 +400,15 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   std::condition_variable cv;
   bool woken = false;
   std::vector<std::map<std::int64_t, Vec4>> commands;  // per UAV, by step
+  std::vector<eprosima::fastrtps::rtps::GuidPrefix_t> agent_prefix;  // the participant of each UAV's agent
+  std::vector<Clock::time_point> agent_seen;            // its last status
+  std::vector<char> lost;                               // lockstep: not waited for (timed out)
+  std::vector<char> dropped;                            // step current_step's command: injected loss
+  std::vector<char> fresh;                              // the last step applied the agent's own command
+  std::uint64_t impostor_status = 0;                    // AgentStatus samples from a second claimant
+  std::uint64_t rejected_logged = 0;
   std::vector<int> agent_phase;                         // msg::AgentPhase, -1 before any status
   std::int64_t current_step = 0;
-  std::vector<Vec4> held;
   std::vector<Vec4> applied;
   std::uint64_t held_count = 0;
   std::uint64_t deadline_misses = 0;

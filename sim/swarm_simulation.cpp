@@ -69,7 +69,9 @@ bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& f
       f.deliver(j, w.step, h[h.size() - 1 - static_cast<size_t>(back)]);
     }
     const UavState measured = plant_.state(static_cast<int>(i));
-    const auto out = agents_[i].step(k, agents_[i].state_dropped(k) ? nullptr : &measured, fresh_[i] != 0);
+    // A lost state sample also loses its word on whether the last command was applied.
+    const bool state_lost = agents_[i].state_dropped(k);
+    const auto out = agents_[i].step(k, state_lost ? nullptr : &measured, state_lost || fresh_[i] != 0);
     if (!out.valid) {
       failure = "UAV " + std::to_string(i + 1) + ": no valid command at step " + std::to_string(k) +
                 " (t = " + std::to_string(plant_.time()) + " s): non-finite " +

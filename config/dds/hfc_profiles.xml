@@ -114,6 +114,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <!-- Edge health (issue: faults).  Every write asserts liveliness; an agent also asserts it while it
+             waits.  A neighbour killed or stopped goes NOT_ALIVE after the lease (reader: EDGE_LOST); no
+             sample within the deadline makes the edge EDGE_STALE.  Keep these equal to the scenario's
+             dds.edge_lost_after and dds.edge_stale_after. -->
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>2</sec></lease_duration></liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
@@ -128,6 +134,8 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>2</sec></lease_duration></liveliness>
+        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

@@ -38,12 +38,13 @@ def launch(procs, bin_dir, tmp, domain, args, name="launch"):
     return procs.start(name, [os.path.join(bin_dir, "hfc_launch"), "--domain", str(domain)] + args, tmp)
 
 
-def equality(bin_dir, domain, transport):
+def equality(bin_dir, domain, transport, config=PAPER):
+    config = os.path.join(harness.SOURCE, config)
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", config, "--duration", "20", "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
-        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "20", "--transport", transport,
+        launch(procs, bin_dir, tmp, domain, ["--config", config, "--duration", "20", "--transport", transport,
                                              "--out", os.path.join(tmp, "dds"), "--quiet"])
         codes = procs.wait_all(600)
         check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
