@@ -36,6 +36,8 @@ struct ConsoleSnapshot {
   double step_rate = 0.0;                     ///< steps per wall second
   double realtime_factor = 0.0;
   std::uint64_t deadline_misses = 0, held_commands = 0;
+  std::uint64_t rejected = 0;                 ///< commands the plant rejected (hostile or broken)
+  std::uint64_t injected = 0;                 ///< injected drops so far, every link
   double formation_error = 0.0, w_tilde = 0.0;
   std::vector<Uav> uavs;
   std::vector<Edge> edges;

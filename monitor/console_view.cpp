@@ -118,6 +118,7 @@ void CursesView::draw(const ConsoleSnapshot& s) {
   put(2, 0,
       fmt("%.0f steps/s  ", s.step_rate) + fmt("%.2fx real time  ", s.realtime_factor) +
           "late " + std::to_string(s.deadline_misses) + "  held " + std::to_string(s.held_commands) +
+          "  rej " + std::to_string(s.rejected) + "  inj " + std::to_string(s.injected) +
           fmt("  |x_p-x_p^d| %.2e m", s.formation_error) + fmt("  |w~| %.1e", s.w_tilde),
       W);
 
@@ -214,10 +215,10 @@ void LineView::draw(const ConsoleSnapshot& s) {
   }
   std::fprintf(out_,
                "t %7.2f / %.0f s | %6.0f steps/s | %5.2fx real time | formation error %.3e m | worst UAV %d (%.2e m) | "
-               "|w~| %.2e | held %llu, deadline misses %llu | edges: %d stale, %d lost\n",
+               "|w~| %.2e | held %llu, deadline misses %llu, rejected %llu, injected %llu | edges: %d stale, %d lost\n",
                s.t, s.duration, s.step_rate, s.realtime_factor, s.formation_error, worst, worst_err, s.w_tilde,
                static_cast<unsigned long long>(s.held_commands), static_cast<unsigned long long>(s.deadline_misses),
-               stale, lost);
+               static_cast<unsigned long long>(s.rejected), static_cast<unsigned long long>(s.injected), stale, lost);
   std::fflush(out_);
 }
 

@@ -19,6 +19,8 @@
 #include "common/motor_mixer.hpp"
 #include "common/scenario_loader.hpp"
 #include "idl/hfcPubSubTypes.h"
+#include "monitor/fault_report.hpp"
+#include "plant/command_arbiter.hpp"
 #include "monitor/console_view.hpp"
 #include "monitor/run_recorder.hpp"
 
@@ -201,6 +203,11 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     v.held_commands = held;
     v.formation_error = norms.formation_error;
     v.w_tilde = norms.w_tilde;
+    const FaultReport faults = fault_report();
+    for (const auto& [r, c] : faults.rejected) v.rejected += c;
+    for (const auto& [e, c] : faults.edges) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
+    for (const auto& [id, c] : faults.command) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
+    for (const auto& [id, c] : faults.state) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
     for (int i = 0; i < n; ++i) {
       const UavRecord& r = records[static_cast<size_t>(i)];
       v.uavs.push_back({i + 1, position_error(r), r.delta_x_bar.norm(), (r.w_true - r.w_hat).norm(),
@@ -221,6 +228,38 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     v.trend = trend;
     v.trend_period = kTrendPeriod;
     return v;
+  }
+
+  /// The `faults` key of summary.json, from the agents' and the plant's latest status (their final
+  /// ones at the end of a run): the same numbers hfc_sim counts.
+  FaultReport fault_report() const {
+    FaultReport rep;
+    rep.seed = s.faults.seed;
+    for (int i = 0; i < n; ++i) {
+      const int id = i + 1;
+      for (const InNeighbour& nb : s.graph->in_neighbours(i)) rep.edges[{nb.index + 1, id}] = {};
+      rep.command[id] = {};
+      rep.state[id] = {};
+      auto it = agents_seen.find(id);
+      if (it == agents_seen.end()) continue;
+      for (const msg::EdgeHealth& h : it->second.edges()) {
+        auto& e = rep.edges[{h.from_uav(), id}];
+        e.dropped_iid = h.injected_iid();
+        e.dropped_burst = h.injected_burst();
+        e.dropped_blackout = h.injected_blackout();
+        e.stale_steps = h.stale_steps();
+      }
+      const msg::StateLinkCounts& l = it->second.state_link();
+      rep.state[id] = {{l.injected_iid(), l.injected_burst(), l.injected_blackout()}, l.predicted_steps(), l.resyncs()};
+    }
+    if (plant_seen) {
+      for (const msg::CommandLinkCounts& c : plant_seen->commands())
+        rep.command[c.uav_id()] = {{c.injected_iid(), c.injected_burst(), c.injected_blackout()}, c.held(), c.failsafe()};
+      for (int r = 1; r < plant::CommandArbiter::kRejectReasons; ++r)
+        rep.rejected[plant::CommandArbiter::name(static_cast<plant::CommandArbiter::Reject>(r))] =
+            plant_seen->rejected()[static_cast<size_t>(r)];
+    }
+    return rep;
   }
 
   int run(const std::atomic<bool>& stop) {
@@ -309,13 +348,28 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         break;
       }
     }
+    // The final counts (summary.json `faults`) come with the plant's and the agents' DONE status, which
+    // may trail the last step's samples: wait for them a little.
+    const auto final_wait = Clock::now() + seconds(3);
+    auto all_done = [&] {
+      if (!plant_seen || plant_seen->phase() != msg::PlantPhase::PLANT_DONE) return false;
+      for (int i = 1; i <= n; ++i) {
+        auto it = agents_seen.find(i);
+        if (it == agents_seen.end() || (it->second.phase() != msg::AgentPhase::AGENT_DONE &&
+                                        it->second.phase() != msg::AgentPhase::AGENT_FAILED))
+          return false;
+      }
+      return true;
+    };
+    while (code == 0 && !all_done() && Clock::now() < final_wait && !stop) wait_for_steps();
     if (view && recorded > 0) view->draw(snapshot(last_t, last, rate));
     view.reset();  // leaves the full-screen view before the summary line
     const double wall = first ? duration<double>(Clock::now() - *first).count() : 0.0;
     recorder.finish(wall, code == 3, failure,
                     {{"dds", "{\"transport\": \"" + s.dds.transport + "\", \"domain\": " + std::to_string(s.dds.domain) +
                                  ", \"held_commands\": " + std::to_string(held) +
-                                 ", \"deadline_misses\": " + std::to_string(misses) + "}"}});
+                                 ", \"deadline_misses\": " + std::to_string(misses) + "}"},
+                     {"faults", fault_report().to_json()}});
     const auto& norms = recorder.last_norms();
     std::printf("%s %s over DDS (%s): %lld steps in %.2f s (%.0f steps/s); final formation error %.3e m; wrote %s\n",
                 s.name.c_str(), variant_name(s.variant), s.dds.transport.c_str(), static_cast<long long>(recorded),

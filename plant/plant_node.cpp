@@ -5,6 +5,7 @@
 #include <fstream>
 #include <condition_variable>
 #include <map>
+#include <set>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -41,6 +42,8 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         agent_seen(static_cast<size_t>(n)),
         lost(static_cast<size_t>(n), 0),
         dropped(static_cast<size_t>(n), 0),
+        dropped_steps(static_cast<size_t>(n)),
+        lockstep(!scenario.dds.realtime),
         fresh(static_cast<size_t>(n), 1),
         agent_phase(static_cast<size_t>(n), -1),
         applied(static_cast<size_t>(n)) {
@@ -99,6 +102,9 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     for (const auto& [m, prefix] : taken) {
       const int id = m.uav_id();
       R r = arbiter.validate(id, m.step(), dds::get<4>(m.motor_forces()), current_step);
+      // A late command is no hostile one when the plant did not wait for it: its injected loss was
+      // decided (it never arrived), or it missed its real-time deadline (counted as such).
+      if (r == R::kPastStep && (!lockstep || dropped_steps[static_cast<size_t>(id - 1)].count(m.step()))) continue;
       if (r == R::kNone && agent_prefix[static_cast<size_t>(id - 1)] != prefix) r = R::kImpostor;
       if (r != R::kNone) {
         arbiter.count_reject(r);
@@ -256,7 +262,6 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
 
   int run(const std::atomic<bool>& stop) {
     using namespace std::chrono;
-    const bool lockstep = !s.dds.realtime;
     const std::int64_t total = s.total_steps();
     publish_status(msg::PlantPhase::PLANT_WAITING, "waiting for agents");
     const auto ready_deadline = Clock::now() + duration<double>(s.dds.ready_timeout);
@@ -284,7 +289,12 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         std::lock_guard<std::mutex> lock(mutex);
         current_step = k;
         // Injected command-link losses of step k are decisions: nobody waits for those commands.
-        for (int i = 0; i < n; ++i) dropped[static_cast<size_t>(i)] = arbiter.command_dropped(i, k);
+        for (int i = 0; i < n; ++i) {
+          auto& d = dropped_steps[static_cast<size_t>(i)];
+          dropped[static_cast<size_t>(i)] = arbiter.command_dropped(i, k);
+          if (dropped[static_cast<size_t>(i)]) d.insert(k);
+          while (!d.empty() && *d.begin() < k - 10000) d.erase(d.begin());
+        }
       }
       const auto step_start = Clock::now();
       publish_states(false);
@@ -404,6 +414,8 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   std::vector<Clock::time_point> agent_seen;            // its last status
   std::vector<char> lost;                               // lockstep: not waited for (timed out)
   std::vector<char> dropped;                            // step current_step's command: injected loss
+  std::vector<std::set<std::int64_t>> dropped_steps;    // recent steps whose command was an injected loss
+  bool lockstep = true;
   std::vector<char> fresh;                              // the last step applied the agent's own command
   std::uint64_t impostor_status = 0;                    // AgentStatus samples from a second claimant
   std::uint64_t rejected_logged = 0;

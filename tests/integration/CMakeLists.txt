@@ -25,6 +25,8 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(paper120 109 2400 paper120)
   hfc_swarm_test(tui 110 240 tui)
   hfc_swarm_test(line_view 111 180 line_view)
+  hfc_swarm_test(faults_equality_shm 112 900 equality shm config/faults/mixed.yaml)
+  hfc_swarm_test(faults_equality_udp 113 900 equality udp config/faults/mixed.yaml)
 endif()
 
 add_test(NAME hfc_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
