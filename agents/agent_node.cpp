@@ -390,11 +390,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     std::vector<char> delivered(neighbours.size());
     bool first = true;
     while (!stop) {
-      // A restarted agent may wait up to the ready timeout for its first state; later, the step timeout.
-      const auto state_deadline = Clock::now() + duration<double>(first ? s.dds.ready_timeout : s.dds.step_timeout);
+      // A restarted agent may wait up to the ready timeout for its first state.  Later, twice the step
+      // timeout: the plant itself may wait one step timeout for a dead agent's command.
+      const auto state_deadline =
+          Clock::now() + duration<double>(first ? s.dds.ready_timeout : 2.0 * s.dds.step_timeout);
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
         if (Clock::now() > state_deadline) {
-          log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(), s.dds.step_timeout);
+          log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(),
+                     first ? s.dds.ready_timeout : 2.0 * s.dds.step_timeout);
           publish_status(msg::AgentPhase::AGENT_FAILED);
           return 4;
         }
@@ -406,6 +409,8 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         publish_status(msg::AgentPhase::AGENT_FAILED);
         return 1;
       }
+      if (first && joining)
+        while (states.size() > 1) states.pop_front();  // rejoin at the newest state, not at a backlog
       const msg::UavState st = states.front();
       states.pop_front();
       if (st.final_step()) {

@@ -103,6 +103,8 @@ class UavController {
   };
 
   /// initial: the measured state at start_step (paper: k = 0 with everything but the position zero).
+  /// The virtual agent starts at rest at the measured position (Section 4), also on a restart mid-flight:
+  /// a plan that inherited a falling UAV's velocity would need |v|/u_max (Eq 18) seconds to stop.
   UavController(const Params& params, const UavState& initial, std::int64_t start_step = 0);
 
   const Params& params() const { return p_; }

@@ -33,7 +33,14 @@ struct FaultSpec {
 };
 
 /// What the plant does with a UAV whose commands stopped (after FaultsConfig::command_timeout).
-enum class Failsafe { kHover, kCutMotors };
+///   kHover      altitude-level thrust m g, zero torque: under the Section 4 torque disturbances the
+///               airframe tips past 25 deg within 4 s and falls (measured; see README)
+///   kLevel      (default) the airframe's own stabiliser: brakes the velocity through a small tilt, holds
+///               attitude with a PD loop on the Euler angles (about 4 rad/s) and altitude (thrust
+///               m (g - k_v v_z) / (cos phi cos theta)); it drifts slowly with the wind but stays
+///               upright and nearly at rest, so that a restarted agent can take over
+///   kCutMotors  every motor force 0
+enum class Failsafe { kHover, kLevel, kCutMotors };
 
 struct FaultsConfig {
   std::uint64_t seed = 1;
@@ -43,7 +50,7 @@ struct FaultsConfig {
   double stale_after = 0.5;        ///< [s] simulated: an older neighbour error drops out of Eq (14)
   double command_timeout = 1.0;    ///< [s] simulated: held command -> failsafe
   double resync_after = 1.0;       ///< [s] simulated: a longer state-link gap restarts the controller
-  Failsafe failsafe = Failsafe::kHover;
+  Failsafe failsafe = Failsafe::kLevel;
   double max_motor_force = 50.0;   ///< [N] a command beyond +-this is rejected
 
   bool any() const;

@@ -119,7 +119,7 @@ void read_faults(YamlMap m, Scenario& s) {
   m.read("stale_after", f.stale_after, false, positive());
   m.read("command_timeout", f.command_timeout, false, positive());
   m.read("resync_after", f.resync_after, false, positive());
-  m.read_enum("failsafe", f.failsafe, {{"hover", Failsafe::kHover}, {"cut", Failsafe::kCutMotors}});
+  m.read_enum("failsafe", f.failsafe, {{"hover", Failsafe::kHover}, {"level", Failsafe::kLevel}, {"cut", Failsafe::kCutMotors}});
   m.read("max_motor_force", f.max_motor_force, false, positive());
   const int n = s.size();
   for (YamlMap e : m.list("edges")) {

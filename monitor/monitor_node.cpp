@@ -127,7 +127,12 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   /// Caller holds the mutex.
   bool complete(std::int64_t k) const {
     auto it = pending.find(k);
-    return it != pending.end() && it->second.telemetry && it->second.diag_count == n;
+    if (it == pending.end() || !it->second.telemetry) return false;
+    if (it->second.diag_count == n) return true;
+    const auto& uavs = it->second.telemetry->uavs();
+    for (int i = 0; i < n; ++i)
+      if (!it->second.diag[static_cast<size_t>(i)] && !uavs[static_cast<size_t>(i)].agent_lost()) return false;
+    return true;  // what is missing belongs to agents the plant no longer waits for
   }
 
   /// Waits for a wake-up (at most 2 ms), drains, and moves out the complete steps in order.
@@ -158,12 +163,19 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     const msg::PlantTelemetry& tel = *p.telemetry;
     for (int i = 0; i < n; ++i) {
       const msg::UavTruth& u = tel.uavs()[static_cast<size_t>(i)];
-      const msg::AgentDiagnostics& d = *p.diag[static_cast<size_t>(i)];
       UavRecord& r = records[static_cast<size_t>(i)];
       r.state.x = dds::get<6>(u.x());
       r.state.v = dds::get<6>(u.v());
       r.w_true = dds::get<6>(u.w());
       r.status = static_cast<UavStatus>(u.mode());
+      if (!p.diag[static_cast<size_t>(i)]) {  // a lost agent: the controller fields keep their last values
+        r.motor_forces = dds::get<4>(u.applied_motor_forces());
+        const Wrench w = wrench_from_motors(r.motor_forces);
+        r.thrust = w.thrust;
+        r.tau = w.tau;
+        continue;
+      }
+      const msg::AgentDiagnostics& d = *p.diag[static_cast<size_t>(i)];
       r.reference = dds::get<3>(d.reference());
       if (u.mode() == msg::UavMode::UAV_FLYING) {
         r.thrust = d.thrust();
@@ -316,10 +328,11 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         progress_at = Clock::now();
       }
       if (recorded >= total) break;
-      // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 2 x step_timeout.
+      // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 3 x step_timeout
+      // (the plant may wait one step timeout for a dead agent, and its neighbours half of one).
       const double idle = duration<double>(Clock::now() - progress_at).count();
       const bool plant_waiting = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_WAITING;
-      const double limit = first ? 2.0 * s.dds.step_timeout : (plant_waiting ? 4.0 : 2.0) * s.dds.ready_timeout;
+      const double limit = first ? 3.0 * s.dds.step_timeout : (plant_waiting ? 4.0 : 2.0) * s.dds.ready_timeout;
       if (idle > limit) {
         code = 4;
         failure = first ? "no new step for " + std::to_string(static_cast<int>(idle)) + " s"

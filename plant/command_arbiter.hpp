@@ -7,8 +7,9 @@
 //     +-max_motor_force, or sent by a writer that is not that UAV's agent).
 //   - An injected command-link drop (FaultModel) is a decision: the DDS plant does not wait for it.
 //   - Without a command for a step the last one is held (before the first: the hover split m g / 4).
-//   - Once the last applied command is older than command_timeout [s], the failsafe: kHover holds the
-//     altitude-level thrust m g with zero torque, kCutMotors sets every motor force to 0.
+//   - Once the last applied command is older than command_timeout [s], the failsafe (Failsafe): kHover
+//     holds the altitude-level thrust m g with zero torque, kLevel levels and holds altitude (the
+//     airframe's own stabiliser), kCutMotors sets every motor force to 0.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "common/eigen_types.hpp"
 #include "common/fault_model.hpp"
+#include "common/uav_state.hpp"
 #include "common/scenario.hpp"
 
 namespace hfc::plant {
@@ -43,7 +45,8 @@ class CommandArbiter {
     CommandMode mode = CommandMode::kFresh;
   };
   /// The motor forces for UAV `index` over [t_k, t_{k+1}); `received` is null when no valid command came.
-  Applied resolve(int index, std::int64_t k, const Vec4* received);
+  /// `state` (the airframe at t_k) is what the kLevel failsafe stabilises; without it, kLevel hovers.
+  Applied resolve(int index, std::int64_t k, const Vec4* received, const UavState* state = nullptr);
 
   struct UavCounts {
     LinkFaults::Counts injected;
@@ -60,6 +63,7 @@ class CommandArbiter {
   std::vector<Vec4> last_;
   std::vector<std::int64_t> last_step_;
   std::vector<Vec4> failsafe_;
+  std::vector<AirframeParams> airframes_;
   std::vector<std::uint64_t> held_, failsafe_count_;
   std::uint64_t rejected_[kRejectReasons] = {};
   int n_;

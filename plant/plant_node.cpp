@@ -105,6 +105,13 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       // A late command is no hostile one when the plant did not wait for it: its injected loss was
       // decided (it never arrived), or it missed its real-time deadline (counted as such).
       if (r == R::kPastStep && (!lockstep || dropped_steps[static_cast<size_t>(id - 1)].count(m.step()))) continue;
+      if (r == R::kPastStep && lost[static_cast<size_t>(id - 1)] && agent_prefix[static_cast<size_t>(id - 1)] == prefix) {
+        // A lost agent that is back (restarted, or it was stalled) works through old states: wait for it
+        // again from the next step on, so that it catches up instead of trailing the plant for ever.
+        lost[static_cast<size_t>(id - 1)] = 0;
+        rejoined = true;
+        continue;
+      }
       if (r == R::kNone && agent_prefix[static_cast<size_t>(id - 1)] != prefix) r = R::kImpostor;
       if (r != R::kNone) {
         arbiter.count_reject(r);
@@ -253,6 +260,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       dds::put<6>(u.w(), plant.uncertainty(i));
       dds::put<4>(u.applied_motor_forces(), applied[static_cast<size_t>(i)]);
       u.mode(modes[static_cast<size_t>(i)]);
+      u.agent_lost(lost[static_cast<size_t>(i)] != 0);
     }
     telemetry.held_commands(held_count);
     telemetry.deadline_misses(deadline_misses);
@@ -310,6 +318,10 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         if (stop) return 130;
         std::lock_guard<std::mutex> lock(mutex);
         std::ostringstream late;
+        if (rejoined) {
+          rejoined = false;
+          log->info("step {}: a lost agent sends commands again; waiting for it from the next step", k);
+        }
         for (int i = 0; i < n; ++i) {
           const auto ui = static_cast<size_t>(i);
           auto& c = commands[ui];
@@ -323,7 +335,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
             late << " " << i + 1;
             if (lockstep) lost[ui] = 1;  // a dead or cut-off agent: stop waiting for it
           }
-          const CommandArbiter::Applied a = arbiter.resolve(i, k, got ? &it->second : nullptr);
+          const CommandArbiter::Applied a = arbiter.resolve(i, k, got ? &it->second : nullptr, &plant.state(i));
           applied[ui] = a.motor_forces;
           fresh[ui] = a.mode == CommandMode::kFresh;
           modes[ui] = a.mode == CommandMode::kFresh  ? msg::UavMode::UAV_FLYING
@@ -417,6 +429,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   std::vector<std::set<std::int64_t>> dropped_steps;    // recent steps whose command was an injected loss
   bool lockstep = true;
   std::vector<char> fresh;                              // the last step applied the agent's own command
+  bool rejoined = false;                                // a lost agent sent a command again
   std::uint64_t impostor_status = 0;                    // AgentStatus samples from a second claimant
   std::uint64_t rejected_logged = 0;
   std::vector<int> agent_phase;                         // msg::AgentPhase, -1 before any status

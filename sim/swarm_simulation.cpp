@@ -87,7 +87,7 @@ bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& f
     const auto verdict = arbiter_.validate(static_cast<int>(i) + 1, k, out.motor_forces, k);
     if (delivered && verdict != plant::CommandArbiter::Reject::kNone) arbiter_.count_reject(verdict);
     const bool usable = delivered && verdict == plant::CommandArbiter::Reject::kNone;
-    const auto applied = arbiter_.resolve(static_cast<int>(i), k, usable ? &out.motor_forces : nullptr);
+    const auto applied = arbiter_.resolve(static_cast<int>(i), k, usable ? &out.motor_forces : nullptr, &r.state);
     applied_[i] = applied.motor_forces;
     fresh_[i] = applied.mode == plant::CommandMode::kFresh;
     show_applied(applied.motor_forces, status_of(applied.mode), r);

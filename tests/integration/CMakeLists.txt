@@ -27,7 +27,16 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(line_view 111 180 line_view)
   hfc_swarm_test(faults_equality_shm 112 900 equality shm config/faults/mixed.yaml)
   hfc_swarm_test(faults_equality_udp 113 900 equality udp config/faults/mixed.yaml)
+  hfc_swarm_test(kill_restart 114 1200 kill_restart)
+  hfc_swarm_test(hostile 115 300 hostile)
 endif()
 
 add_test(NAME hfc_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(hfc_plot PROPERTIES LABELS integration TIMEOUT 300)
+
+# The test tool that publishes hostile samples at a running swarm (dds_hostile).
+if(HFC_BUILD_DDS)
+  add_executable(hfc_hostile dds/hostile_publisher.cpp)
+  target_link_libraries(hfc_hostile PRIVATE hfc_dds hfc_app hfc_warnings)
+  hfc_program(hfc_hostile)
+endif()

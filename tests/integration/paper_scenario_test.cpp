@@ -1,5 +1,7 @@
 // The paper's Section 4 claims, checked on the in-process closed loop at the paper's 1 ms step.
+#include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -15,6 +17,7 @@ struct Outcome {
   monitor::RunSummary::Result summary;
   bool diverged = false;
   double end_time = 0.0;
+  monitor::FaultReport faults;  ///< injected events of the run (all zero without a faults section)
 };
 
 Outcome run(const std::string& config, const ScenarioOverrides& o = {},
@@ -35,6 +38,7 @@ Outcome run(const std::string& config, const ScenarioOverrides& o = {},
     out.end_time = static_cast<double>(k) * s.t_step;
   }
   out.summary = summary.result();
+  out.faults = sim.fault_report();
   return out;
 }
 
@@ -107,6 +111,93 @@ TEST(PaperScenario, IdentityActivationHasAnAltitudeLimit) {
 TEST(PaperScenario, BidirectionalRingAlsoMeetsTheBounds) {
   const Outcome o = run("paper_bidirectional.yaml");
   expect_paper_bounds(o);
+}
+
+// --- Injected communication faults (config/faults/*.yaml) ---------------------------------------------
+
+TEST(PaperScenario, Loss20OnEveryEdgeStaysWithinTwiceTheLosslessBound) {
+  // Given 20 % i.i.d. loss of virtual errors on every edge for 120 s, Then the formation-error bound
+  // (max over the last bound window) is at most twice the lossless run's, and the injected loss is 20 %.
+  const Outcome lossy = run("faults/loss20.yaml"), lossless = run("paper.yaml");
+  ASSERT_FALSE(lossy.diverged);
+  ASSERT_FALSE(lossless.diverged);
+  const double lossy_bound = bound(lossy, "formation_error"), lossless_bound = bound(lossless, "formation_error");
+  EXPECT_GT(lossless_bound, 0.0);
+  EXPECT_LE(lossy_bound, 2.0 * lossless_bound) << "lossy " << lossy_bound << " lossless " << lossless_bound;
+  // 6 edges x 120000 steps, each lost with p = 0.2: per edge Binomial(120000, 0.2), mean 24000, sd 139.
+  ASSERT_EQ(lossy.faults.edges.size(), 6u);
+  std::uint64_t dropped = 0;
+  for (const auto& [edge, e] : lossy.faults.edges) {
+    EXPECT_NEAR(static_cast<double>(e.dropped_iid), 24000.0, 5 * 139.0) << edge.first << "->" << edge.second;
+    EXPECT_EQ(e.dropped_burst + e.dropped_blackout, 0u);
+    // A neighbour goes stale only after 500 consecutive losses (probability 0.2^500): never.
+    EXPECT_EQ(e.stale_steps, 0u) << edge.first << "->" << edge.second;
+    dropped += e.dropped_iid;
+  }
+  EXPECT_NEAR(static_cast<double>(dropped) / (6.0 * 120000.0), 0.2, 0.0025);
+  for (const auto& [id, e] : lossless.faults.edges) EXPECT_EQ(e.dropped_iid + e.stale_steps, 0u);
+}
+
+TEST(PaperScenario, BlackoutOfUav3InputsIsSurvivedAndTheBoundIsMetAtTheEnd) {
+  // Given every input of UAV 3 (only 2 -> 3 on the directed ring) blacked out over [10, 20) s, Then UAV 2
+  // is out of UAV 3's Eq (14) from 10.5 s (stale_after = 0.5 s) to 20 s, 9500 steps, and the run still
+  // meets every Section 4 bound over its last 20 s.
+  const Outcome o = run("faults/blackout_uav3.yaml");
+  expect_paper_bounds(o);
+  ASSERT_TRUE(o.summary.settle_time_0_01.has_value());
+  EXPECT_LE(*o.summary.settle_time_0_01, 60.0);
+  EXPECT_LT(bound(o, "formation_error"), 1e-2);
+  ASSERT_EQ(o.faults.edges.count({2, 3}), 1u);
+  const auto& e = o.faults.edges.at({2, 3});
+  EXPECT_EQ(e.dropped_blackout, 10000u);  // steps 10000..19999
+  EXPECT_EQ(e.dropped_iid + e.dropped_burst, 0u);
+  // Last delivery at step 9999, held to age 500 (step 10499), out for steps 10500..19999.
+  EXPECT_EQ(e.stale_steps, 9500u);
+  for (const auto& [edge, other] : o.faults.edges)
+    if (edge != std::pair{2, 3}) {
+      EXPECT_EQ(other.dropped_blackout + other.stale_steps, 0u) << edge.first;
+    }
+}
+
+TEST(PaperScenario, StateBlackoutOfTwoSecondsIsSurvived) {
+  // Given UAV 3's measurements lost over [10, 12) s, Then it flies 2000 steps on its observer's
+  // prediction, restarts its controller once (the gap exceeds resync_after = 1 s), and the formation
+  // error bound at the end is within twice the lossless run's.
+  const Outcome o = run("faults/state_blackout_uav3.yaml"), lossless = run("paper.yaml");
+  ASSERT_FALSE(o.diverged);
+  EXPECT_NEAR(o.end_time, 120.0 - 0.001, 1e-9);
+  EXPECT_LT(o.summary.max_roll_deg, 30.0);
+  EXPECT_LT(o.summary.max_pitch_deg, 30.0);
+  const double b = bound(o, "formation_error"), b0 = bound(lossless, "formation_error");
+  EXPECT_LE(b, 2.0 * b0) << "state blackout " << b << " lossless " << b0;
+  ASSERT_EQ(o.faults.state.count(3), 1u);
+  const auto& s3 = o.faults.state.at(3);
+  EXPECT_EQ(s3.dropped_blackout, 2000u);
+  EXPECT_EQ(s3.predicted_steps, 2000u);
+  EXPECT_EQ(s3.resyncs, 1u);
+  for (const auto& [id, s] : o.faults.state)
+    if (id != 3) {
+      EXPECT_EQ(s.predicted_steps + s.resyncs, 0u) << id;
+    }
+}
+
+TEST(PaperScenario, MixedFaultsAreSurvived) {
+  // Given every fault kind at once (config/faults/mixed.yaml), Then the run does not diverge and the
+  // formation error over the last 20 s stays below 1 cm.
+  const Outcome o = run("faults/mixed.yaml");
+  ASSERT_FALSE(o.diverged);
+  EXPECT_NEAR(o.end_time, 120.0 - 0.001, 1e-9);
+  EXPECT_LT(bound(o, "formation_error"), 1e-2);
+  // Each configured fault fired.
+  const auto& f = o.faults;
+  EXPECT_GT(f.edges.at({3, 4}).dropped_burst, 0u);
+  EXPECT_EQ(f.edges.at({1, 2}).dropped_blackout, 1500u);  // [2.0, 3.5) s
+  EXPECT_GT(f.edges.at({6, 1}).dropped_iid, 0u);
+  EXPECT_GT(f.command.at(2).dropped_iid, 0u);
+  EXPECT_EQ(f.command.at(4).dropped_blackout, 1000u);  // [5, 6) s
+  EXPECT_GT(f.command.at(4).failsafe, 0u);              // 1 s gap > command_timeout = 0.5 s
+  EXPECT_EQ(f.state.at(5).dropped_blackout, 500u);      // [4.0, 4.5) s
+  EXPECT_GT(f.state.at(5).dropped_iid, 0u);
 }
 
 }  // namespace

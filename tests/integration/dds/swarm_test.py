@@ -8,6 +8,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   ctrl_c             SIGINT to hfc_launch leaves no process and no shared-memory segment
   sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
   realtime           --realtime paces to wall time and reports deadline misses
+  kill_restart       agent 3 killed (SIGKILL) at t = 20 s and started again at 25 s rejoins; the swarm re-converges
+  hostile            hostile samples (NaN, unknown UAV, past/future step, over-limit force, impostor) are rejected
   manual_agent       --only plant,monitor plus agents started by hand, as a user would
   tui                the full-screen console under tmux (80x24, then 120x40): the real screen content
   line_view          without a TTY the monitor prints plain lines, no escape sequences
@@ -203,6 +205,91 @@ def realtime(bin_dir, domain):
         print("3 s in %.2f s of wall time, %s held, %s deadline misses" % (wall, m.group(2), m.group(3)))
 
 
+def sim_time(log_path):
+    """The newest simulated time the monitor's line view printed (launch log), or -1."""
+    t = -1.0
+    try:
+        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
+            t = float(m.group(1))
+    except FileNotFoundError:
+        pass
+    return t
+
+
+def wait_sim_time(log_path, t, procs, timeout=300):
+    end = time.time() + timeout
+    while sim_time(log_path) < t:
+        for p in procs.procs:
+            check(p.poll() is None or p.hfc_name == "agent-3", "%s exited early (%s):\n%s" % (
+                p.hfc_name, p.returncode, harness.tail(p.hfc_log)))
+        check(time.time() < end, "simulated time %.2f s never reached %.1f s" % (sim_time(log_path), t))
+        time.sleep(0.05)
+
+
+def kill_restart(bin_dir, domain):
+    """SIGKILL agent 3 at t = 20 s, start it again at t = 25 s: the others fly on, it rejoins, and the
+    formation re-converges by the end."""
+    duration = 80
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        cfg = overlay(tmp, "dds: {step_timeout: 2.0}\n")
+        out = os.path.join(tmp, "dds")
+        log = os.path.join(tmp, "launch.log")
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--only", "plant,monitor,1,2,4,5,6", "--duration",
+                                             str(duration), "--out", out])
+        agent = lambda name: procs.start(name, [os.path.join(bin_dir, "hfc_agent"), "--config", cfg, "--uav", "3",
+                                                "--duration", str(duration), "--domain", str(domain)], tmp)
+        first = agent("agent-3")
+        wait_sim_time(log, 20.0, procs)
+        first.send_signal(signal.SIGKILL)
+        first.wait()
+        killed_at = sim_time(log)
+        wait_sim_time(log, 25.0, procs)
+        second = agent("agent-3-again")
+        restarted_at = sim_time(log)
+        codes = procs.wait_all(900)
+        check(codes["launch"] == 0 and codes["agent-3-again"] == 0, "exit codes %s:\n%s\n%s" % (
+            codes, harness.tail(log), harness.tail(second.hfc_log)))
+        s = json.load(open(os.path.join(out, "summary.json")))
+        check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s, diverged %s" % (s["steps"], s["diverged"]))
+        again = open(second.hfc_log).read()
+        m = re.search(r"rejoined at step (\d+)", again)
+        check(m, "the restarted agent did not rejoin:\n" + again[-2000:])
+        c = s["faults"]["command"]["3"]
+        check(c["held"] + c["failsafe"] > 0, "the plant never held UAV 3: %s" % c)
+        final = s["bounds"]["formation_error"]
+        check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        print("killed at t = %.1f s, restarted at t = %.1f s, rejoined at step %s; UAV 3 held %d and failsafe %d "
+              "steps; formation error bound at the end %.3g m" % (killed_at, restarted_at, m.group(1), c["held"],
+                                                                  c["failsafe"], final))
+
+
+def hostile(bin_dir, domain):
+    """hfc_hostile publishes NaN/Inf, unknown-UAV, past, future, over-limit and impostor samples at a
+    running swarm: each is rejected and counted, none is integrated (the run still equals hfc_sim's)."""
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "5", "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "5", "--out", os.path.join(tmp, "dds"),
+                                             "--quiet"])
+        tool = procs.start("hostile", [os.path.join(bin_dir, "hfc_hostile"), "--config", PAPER, "--domain", str(domain),
+                                       "--at-step", "2000"], tmp)
+        codes = procs.wait_all(300)
+        out = open(tool.hfc_log).read()
+        check(codes["hostile"] == 0 and "sent 11 hostile samples" in out, "hfc_hostile: %s\n%s" % (codes, out[-2000:]))
+        check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), os.path.join(tmp, "dds"))
+        rej = json.load(open(os.path.join(tmp, "dds", "summary.json")))["faults"]["rejected"]
+        check(rej["non_finite"] == 2 and rej["unknown_uav"] == 1 and rej["future_step"] == 1 and rej["force_limit"] == 1,
+              "rejected %s" % rej)
+        check(rej["impostor"] >= 1 and rej["impostor"] + rej["past_step"] == 4, "rejected %s" % rej)
+        log = open(os.path.join(tmp, "launch.log")).read()
+        for agent, what in (("agent-2", "rejected a virtual error"), ("agent-1", "rejected a state sample")):
+            check(re.search(r"\[%s *\].*%s" % (agent, what), log), "%s did not report: %s" % (agent, what))
+        print("%d rows equal to hfc_sim (max relative difference %.3g) with 11 hostile samples; plant rejected %s" % (
+            rows, worst, rej))
+
+
 def manual_agent(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--only", "plant,monitor", "--duration", "2",
@@ -281,7 +368,8 @@ def line_view(bin_dir, domain):
 
 
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
-         "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view}
+         "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
+         "kill_restart": kill_restart, "hostile": hostile}
 
 if __name__ == "__main__":
     harness.private_shm()

@@ -1,5 +1,7 @@
 hfc_unit_test(hfc_agents_test
   SOURCES virtual_agent_test.cpp neural_observer_test.cpp smoothed_differentiator_test.cpp
           introduction_function_test.cpp guidance_law_test.cpp position_controller_test.cpp
-          attitude_controller_test.cpp uav_controller_test.cpp
+          attitude_controller_test.cpp uav_controller_test.cpp neighbour_filter_test.cpp
   LIBS hfc_agents_core)
+# UavAgent takes a whole Scenario: it is tested on config/paper.yaml.
+hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_agents_core hfc_config)

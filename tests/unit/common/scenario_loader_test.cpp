@@ -3,6 +3,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -159,6 +162,182 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"NotAMapping", replaced(P, "introduction: {gamma1: 4.0, gamma2: 2.0}", "introduction: [4, 2]"),
                   "bad.yaml:introduction: must be a mapping"}),
     [](const testing::TestParamInfo<Malformed>& p) { return std::string(p.param.name); });
+
+// --- faults: -----------------------------------------------------------------------------------------
+
+const std::string kBidirectional = std::string(HFC_SOURCE_DIR) + "/config/paper_bidirectional.yaml";
+
+/// paper.yaml with a faults section appended (paper.yaml has none).
+std::string with_faults(const std::string& section) { return P + "\nfaults:\n" + section; }
+
+TEST(ScenarioLoader, NoFaultsSectionMeansNoFaults) {
+  const Scenario s = load_scenario(kPaper);
+  EXPECT_FALSE(s.faults.any());
+  EXPECT_TRUE(s.faults.edges.empty());
+  EXPECT_TRUE(s.faults.command_links.empty());
+  EXPECT_TRUE(s.faults.state_links.empty());
+  EXPECT_EQ(s.faults.failsafe, Failsafe::kLevel);
+  EXPECT_DOUBLE_EQ(s.faults.stale_after, 0.5);
+  EXPECT_DOUBLE_EQ(s.faults.command_timeout, 1.0);
+  EXPECT_DOUBLE_EQ(s.faults.resync_after, 1.0);
+  EXPECT_DOUBLE_EQ(s.faults.max_motor_force, 50.0);
+}
+
+TEST(ScenarioLoader, ReadsAFaultsSectionAndLaterEntriesRefineEarlierOnes) {
+  const Scenario s = parse_scenario(with_faults(R"(  seed: 5
+  stale_after: 0.25
+  command_timeout: 0.75
+  resync_after: 2.0
+  failsafe: cut
+  max_motor_force: 20.0
+  edges:
+    - {edge: all, drop: 0.1}
+    - {edge: "2->3", drop: 0.3, delay_steps: 4, blackouts: [[1.0, 2.0], [3.0, 3.5]]}
+    - {edge: "4->*", p_good_bad: 0.01, p_bad_good: 0.25}
+  uavs:
+    - {uav: all, command: {drop: 0.01}}
+    - {uav: 2, command: {blackouts: [[5.0, 6.0]]}, state: {drop: 0.05}}
+)"),
+                                    "faults.yaml");
+  const FaultsConfig& f = s.faults;
+  EXPECT_EQ(f.seed, 5u);
+  EXPECT_DOUBLE_EQ(f.stale_after, 0.25);
+  EXPECT_DOUBLE_EQ(f.command_timeout, 0.75);
+  EXPECT_DOUBLE_EQ(f.resync_after, 2.0);
+  EXPECT_EQ(f.failsafe, Failsafe::kCutMotors);
+  EXPECT_DOUBLE_EQ(f.max_motor_force, 20.0);
+  EXPECT_DOUBLE_EQ(s.controller_params(0).max_motor_force, 20.0);  // the actuator limit reaches the agents
+  EXPECT_TRUE(f.any());
+  // "all": every edge j -> i of the directed ring (UAV i hears UAV i-1), and no other.
+  ASSERT_EQ(f.edges.size(), 6u);
+  for (const auto& e : std::vector<std::pair<int, int>>{{6, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 6}})
+    ASSERT_TRUE(f.edges.count(e)) << e.first << "->" << e.second;
+  EXPECT_DOUBLE_EQ(f.edges.at({6, 1}).drop, 0.1);
+  EXPECT_EQ(f.edges.at({6, 1}).delay_steps, 0);
+  EXPECT_FALSE(f.edges.at({6, 1}).burst());
+  // "2->3" refines "all": its own drop, delay and windows.
+  const FaultSpec& e23 = f.edges.at({2, 3});
+  EXPECT_DOUBLE_EQ(e23.drop, 0.3);
+  EXPECT_EQ(e23.delay_steps, 4);
+  ASSERT_EQ(e23.blackouts.size(), 2u);
+  EXPECT_EQ(e23.blackouts[0], (std::pair{1.0, 2.0}));
+  EXPECT_EQ(e23.blackouts[1], (std::pair{3.0, 3.5}));
+  // "4->*" (every edge out of UAV 4: only 4 -> 5) adds bursts and keeps the drop of "all".
+  const FaultSpec& e45 = f.edges.at({4, 5});
+  EXPECT_DOUBLE_EQ(e45.drop, 0.1);
+  EXPECT_DOUBLE_EQ(e45.p_good_bad, 0.01);
+  EXPECT_DOUBLE_EQ(e45.p_bad_good, 0.25);
+  EXPECT_DOUBLE_EQ(f.edges.at({3, 4}).p_good_bad, 0.0);
+  // uavs: "all" for every command link, then UAV 2 refined; only UAV 2 has a state link entry.
+  ASSERT_EQ(f.command_links.size(), 6u);
+  EXPECT_DOUBLE_EQ(f.command_links.at(6).drop, 0.01);
+  EXPECT_TRUE(f.command_links.at(6).blackouts.empty());
+  EXPECT_DOUBLE_EQ(f.command_links.at(2).drop, 0.01);
+  ASSERT_EQ(f.command_links.at(2).blackouts.size(), 1u);
+  EXPECT_EQ(f.command_links.at(2).blackouts[0], (std::pair{5.0, 6.0}));
+  ASSERT_EQ(f.state_links.size(), 1u);
+  EXPECT_DOUBLE_EQ(f.state_links.at(2).drop, 0.05);
+}
+
+TEST(ScenarioLoader, ReadsEveryFailsafeName) {
+  EXPECT_EQ(parse_scenario(with_faults("  failsafe: hover\n"), "f.yaml").faults.failsafe, Failsafe::kHover);
+  EXPECT_EQ(parse_scenario(with_faults("  failsafe: level\n"), "f.yaml").faults.failsafe, Failsafe::kLevel);
+  EXPECT_EQ(parse_scenario(with_faults("  failsafe: cut\n"), "f.yaml").faults.failsafe, Failsafe::kCutMotors);
+}
+
+TEST(ScenarioLoader, StarEdgesSelectEveryEdgeIntoOrOutOfAUav) {
+  // Given the bidirectional ring, "*->3" is 2 -> 3 and 4 -> 3, and "5->*" is 5 -> 4 and 5 -> 6.
+  const Scenario s = parse_scenario("extends: " + kBidirectional + R"(
+faults:
+  edges:
+    - {edge: "*->3", blackouts: [[10.0, 20.0]]}
+    - {edge: "5->*", drop: 0.2}
+)",
+                                    "star.yaml");
+  const auto& e = s.faults.edges;
+  ASSERT_EQ(e.size(), 4u);
+  ASSERT_TRUE(e.count({2, 3}));
+  ASSERT_TRUE(e.count({4, 3}));
+  ASSERT_TRUE(e.count({5, 4}));
+  ASSERT_TRUE(e.count({5, 6}));
+  EXPECT_EQ(e.at({4, 3}).blackouts, (std::vector<std::pair<double, double>>{{10.0, 20.0}}));
+  EXPECT_DOUBLE_EQ(e.at({4, 3}).drop, 0.0);
+  EXPECT_DOUBLE_EQ(e.at({5, 6}).drop, 0.2);
+  EXPECT_TRUE(e.at({5, 6}).blackouts.empty());
+}
+
+TEST(ScenarioLoader, ShippedFaultConfigsLoad) {
+  // config/faults/*.yaml, as the integration tests and the DDS equality test run them.
+  const std::string dir = std::string(HFC_SOURCE_DIR) + "/config/faults/";
+  const Scenario loss = load_scenario(dir + "loss20.yaml");
+  EXPECT_EQ(loss.faults.seed, 7u);
+  ASSERT_EQ(loss.faults.edges.size(), 6u);
+  for (const auto& [edge, spec] : loss.faults.edges) EXPECT_DOUBLE_EQ(spec.drop, 0.2);
+  const Scenario blackout = load_scenario(dir + "blackout_uav3.yaml");
+  ASSERT_EQ(blackout.faults.edges.size(), 1u);
+  EXPECT_EQ(blackout.faults.edges.begin()->first, (std::pair{2, 3}));
+  const Scenario state = load_scenario(dir + "state_blackout_uav3.yaml");
+  ASSERT_EQ(state.faults.state_links.size(), 1u);
+  EXPECT_EQ(state.faults.state_links.at(3).blackouts[0], (std::pair{10.0, 12.0}));
+  const Scenario mixed = load_scenario(dir + "mixed.yaml");
+  EXPECT_EQ(mixed.faults.edges.at({5, 6}).delay_steps, 20);
+  EXPECT_DOUBLE_EQ(mixed.faults.edges.at({5, 6}).drop, 0.05);
+  EXPECT_DOUBLE_EQ(mixed.faults.edges.at({3, 4}).p_bad_good, 0.2);
+  EXPECT_DOUBLE_EQ(mixed.faults.command_timeout, 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MalformedFaults, ScenarioLoaderRejects,
+    testing::Values(
+        Malformed{"DropAboveOne", with_faults("  edges:\n    - {edge: all, drop: 1.5}\n"),
+                  "bad.yaml:faults.edges[0].drop: must be in [0, 1], got 1.5"},
+        Malformed{"NegativeDrop", with_faults("  uavs:\n    - {uav: 1, state: {drop: -0.1}}\n"),
+                  "bad.yaml:faults.uavs[0].state.drop: must be in [0, 1]"},
+        Malformed{"EdgeNotInGraph", with_faults("  edges:\n    - {edge: \"7->1\", drop: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].edge: '7->1' is not an edge of the graph"},
+        Malformed{"EdgeAgainstTheRing", with_faults("  edges:\n    - {edge: \"3->2\", drop: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].edge: '3->2' is not an edge of the graph"},
+        Malformed{"EdgeNotParsable", with_faults("  edges:\n    - {edge: x, drop: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].edge: must be \"all\", \"j->i\""},
+        Malformed{"StarEdgeUnknownUav", with_faults("  edges:\n    - {edge: \"*->9\", drop: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].edge: '*->9' must name a UAV id in 1..6"},
+        Malformed{"EdgeMissing", with_faults("  edges:\n    - {drop: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].edge: is required"},
+        Malformed{"BadGoodZero", with_faults("  edges:\n    - {edge: all, p_good_bad: 0.1, p_bad_good: 0}\n"),
+                  "bad.yaml:faults.edges[0].p_bad_good: must be in (0, 1]"},
+        Malformed{"NegativeDelay", with_faults("  edges:\n    - {edge: \"1->2\", delay_steps: -1}\n"),
+                  "bad.yaml:faults.edges[0].delay_steps: must be >= 0, got -1"},
+        Malformed{"BlackoutReversed", with_faults("  edges:\n    - {edge: all, blackouts: [[5, 3]]}\n"),
+                  "bad.yaml:faults.edges[0].blackouts: window 0 must be [t0, t1) with 0 <= t0 < t1"},
+        Malformed{"BlackoutNegative", with_faults("  uavs:\n    - {uav: 2, command: {blackouts: [[1, 2], [-1, 3]]}}\n"),
+                  "bad.yaml:faults.uavs[0].command.blackouts: window 1 must be [t0, t1)"},
+        Malformed{"UavOutOfRange", with_faults("  uavs:\n    - {uav: 9, command: {drop: 0.1}}\n"),
+                  "bad.yaml:faults.uavs[0].uav: must be \"all\" or a UAV id in 1..6, got '9'"},
+        Malformed{"UnknownFaultsKey", with_faults("  seed: 1\n  bogus: 2\n"), "bad.yaml:faults.bogus: unknown key"},
+        Malformed{"UnknownEdgeKey", with_faults("  edges:\n    - {edge: all, dorp: 0.1}\n"),
+                  "bad.yaml:faults.edges[0].dorp: unknown key"},
+        Malformed{"DelayOnAStateLink", with_faults("  uavs:\n    - {uav: 3, state: {delay_steps: 2}}\n"),
+                  "bad.yaml:faults.uavs[0].state.delay_steps: unknown key"},
+        Malformed{"UnknownUavLink", with_faults("  uavs:\n    - {uav: 3, status: {drop: 0.1}}\n"),
+                  "bad.yaml:faults.uavs[0].status: unknown key"},
+        Malformed{"BadFailsafe", with_faults("  failsafe: bogus\n"),
+                  "bad.yaml:faults.failsafe: must be one of cut, hover, level, got 'bogus'"},
+        Malformed{"ZeroStaleAfter", with_faults("  stale_after: 0\n"), "bad.yaml:faults.stale_after: must be > 0, got 0"},
+        Malformed{"NegativeCommandTimeout", with_faults("  command_timeout: -1\n"),
+                  "bad.yaml:faults.command_timeout: must be > 0"},
+        Malformed{"ZeroMaxMotorForce", with_faults("  max_motor_force: 0\n"),
+                  "bad.yaml:faults.max_motor_force: must be > 0"}),
+    [](const testing::TestParamInfo<Malformed>& p) { return std::string(p.param.name); });
+
+TEST(ScenarioLoader, ReportsEveryFaultsProblemAtOnce) {
+  const std::string e = errors(with_faults(
+      "  failsafe: bogus\n  edges:\n    - {edge: \"7->1\", drop: 1.5}\n  uavs:\n    - {uav: 0, state: {drop: 2}}\n"));
+  EXPECT_THAT(e, HasSubstr("faults.failsafe"));
+  EXPECT_THAT(e, HasSubstr("faults.edges[0].edge"));
+  EXPECT_THAT(e, HasSubstr("faults.edges[0].drop"));
+  EXPECT_THAT(e, HasSubstr("faults.uavs[0].uav"));
+  EXPECT_THAT(e, HasSubstr("faults.uavs[0].state.drop"));
+}
 
 TEST(ScenarioLoader, ReportsEveryProblemAtOnce) {
   std::string t = replaced(P, "eta1: 20.0", "eta1: -1");
