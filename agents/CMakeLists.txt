@@ -6,14 +6,18 @@ add_library(hfc_agents_core
   neural_observer.cpp
   position_controller.cpp
   smoothed_differentiator.cpp
-  uav_agent.cpp
   uav_controller.cpp
   virtual_agent.cpp)
 target_link_libraries(hfc_agents_core PUBLIC hfc_common PRIVATE hfc_warnings)
 
+# One agent as both runners use it: the controller, its neighbour filter and the state-link policy,
+# configured from a Scenario.
+add_library(hfc_uav_agent uav_agent.cpp)
+target_link_libraries(hfc_uav_agent PUBLIC hfc_agents_core hfc_scenario PRIVATE hfc_warnings)
+
 if(HFC_BUILD_DDS)
   add_library(hfc_agent_node agent_node.cpp)
-  target_link_libraries(hfc_agent_node PUBLIC hfc_scenario spdlog::spdlog PRIVATE hfc_agents_core hfc_dds hfc_warnings)
+  target_link_libraries(hfc_agent_node PUBLIC hfc_scenario spdlog::spdlog PRIVATE hfc_uav_agent hfc_dds hfc_warnings)
   add_executable(hfc_agent main.cpp)
   target_link_libraries(hfc_agent PRIVATE hfc_agent_node hfc_app hfc_warnings)
   hfc_program(hfc_agent)

@@ -44,7 +44,7 @@ UavController::Output UavAgent::step(std::int64_t k, const UavState* measured, b
     } else {
       state_gap_ = 0;
     }
-    if (previous_applied) command_gap_ = 0;
+    if (previous_applied && measured != nullptr) command_gap_ = 0;  // a lost state sample says nothing
   }
   return out;
 }

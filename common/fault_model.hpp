@@ -59,8 +59,8 @@ struct FaultsConfig {
 /// Counter-based uniform [0, 1) from (seed, stream, step): splitmix64 finalisation.
 double fault_uniform(std::uint64_t seed, std::uint64_t stream, std::int64_t step);
 
-/// One link's decisions.  Call dropped(k) for consecutive k (a burst chain remembers its state); or
-/// dropped_at(k) for any k, which replays the chain from the last queried step.
+/// One link's decisions.  Call dropped(k) in step order (a burst chain remembers its state; a step
+/// already decided returns the same answer, and an earlier one replays the chain from the start).
 class LinkFaults {
  public:
   LinkFaults() = default;

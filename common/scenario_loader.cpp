@@ -115,6 +115,7 @@ void read_faults(YamlMap m, Scenario& s) {
   FaultsConfig& f = s.faults;
   std::int64_t seed = static_cast<std::int64_t>(f.seed);
   m.read("seed", seed);
+  if (seed < 0) m.report("seed", "must be >= 0, got " + std::to_string(seed));
   f.seed = static_cast<std::uint64_t>(seed);
   m.read("stale_after", f.stale_after, false, positive());
   m.read("command_timeout", f.command_timeout, false, positive());
@@ -149,7 +150,9 @@ void read_faults(YamlMap m, Scenario& s) {
     } else if (!which.empty()) {
       int from = 0, to = 0;
       char arrow[3] = {};
-      if (std::sscanf(which.c_str(), "%d%2[->]%d", &from, arrow, &to) != 3 || std::string(arrow) != "->") {
+      int used = 0;
+      if (std::sscanf(which.c_str(), "%d%2[->]%d%n", &from, arrow, &to, &used) != 3 || std::string(arrow) != "->" ||
+          used != static_cast<int>(which.size())) {
         e.report("edge", "must be \"all\", \"j->i\" (UAV i receives from UAV j), \"*->i\" or \"j->*\", got '" + which + "'");
       } else if (from < 1 || from > n || to < 1 || to > n || !s.graph || !(s.graph->adjacency()(to - 1, from - 1) > 0.0)) {
         e.report("edge", "'" + which + "' is not an edge of the graph (a_" + std::to_string(to) + std::to_string(from) +
@@ -170,8 +173,9 @@ void read_faults(YamlMap m, Scenario& s) {
       for (int i = 1; i <= n; ++i) ids.push_back(i);
     } else if (!which.empty()) {
       try {
-        const int id = std::stoi(which);
-        if (id < 1 || id > n) throw std::out_of_range(which);
+        size_t used = 0;
+        const int id = std::stoi(which, &used);
+        if (used != which.size() || id < 1 || id > n) throw std::out_of_range(which);
         ids.push_back(id);
       } catch (const std::exception&) {
         u.report("uav", "must be \"all\" or a UAV id in 1.." + std::to_string(n) + ", got '" + which + "'");

@@ -4,4 +4,4 @@ hfc_unit_test(hfc_agents_test
           attitude_controller_test.cpp uav_controller_test.cpp neighbour_filter_test.cpp
   LIBS hfc_agents_core)
 # UavAgent takes a whole Scenario: it is tested on config/paper.yaml.
-hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_agents_core hfc_config)
+hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_uav_agent hfc_config)
