@@ -425,7 +425,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       }
       const std::int64_t k = st.step();
       if (st.uav_id() != opt.uav_id || !dds::all_finite(st.x()) || !dds::all_finite(st.v()) ||
-          (!(first && joining) && k != agent->next_step())) {
+          (!(first && joining) && k < agent->next_step())) {
         ++invalid_inputs;
         log->warn("rejected a state sample (uav {}, step {}, expected step {})", st.uav_id(), k, agent->next_step());
         continue;
@@ -433,7 +433,9 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       UavState measured;
       measured.x = dds::get<6>(st.x());
       measured.v = dds::get<6>(st.v());
-      if (first && joining && k != agent->next_step()) {
+      if (k > agent->next_step() && !(first && joining))
+        log->warn("states of steps {}..{} never arrived (a cut link?); restarting at step {}", agent->next_step(), k - 1, k);
+      if (k != agent->next_step()) {
         // Re-initialise from the measured state at step k: the virtual agent at the measured position,
         // W_hat = 0 (UavAgent).  The injected decisions of earlier steps are replayed, not repeated.
         agent.emplace(s, index, measured, k);

@@ -33,6 +33,12 @@ struct DdsConfig {
   double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
   double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
   double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
+  /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
+  /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.
+  std::string address = "127.0.0.1";
+  /// UDP only: "IP:PORT" of a Fast DDS discovery server (server id 0); empty: simple discovery over
+  /// the profile's unicast initial peers.  Env ROS_DISCOVERY_SERVER (Fast DDS's convention) overrides.
+  std::string discovery_server;
 };
 
 struct Scenario {

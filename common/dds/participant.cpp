@@ -7,6 +7,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/dds/register_types.hpp"
@@ -36,6 +37,70 @@ std::string loopback_problem(const fdds::DomainParticipantQos& qos) {
   if (!b.metatrafficMulticastLocatorList.empty() || !qos.wire_protocol().default_multicast_locator_list.empty())
     return "it lists a multicast locator";
   return "";
+}
+
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? std::string(v) : fallback;
+}
+
+/// A unicast IPv4 address this process may bind to: not multicast, not "any".
+bool unicast_ipv4(const std::string& a) {
+  Locator_t l;
+  if (!IPLocator::isIPv4(a)) return false;
+  IPLocator::setIPv4(l, a);
+  return !IPLocator::isMulticast(l) && !IPLocator::isAny(l);
+}
+
+template <typename List>
+void readdress(List& list, const std::string& address) {
+  for (Locator_t& l : list)
+    if (IPLocator::toIPv4string(l) == "127.0.0.1") IPLocator::setIPv4(l, address);
+}
+
+/// Moves a UDP profile from 127.0.0.1 to `address`, and makes it a client of `server` ("IP:PORT") if
+/// one is given.  Throws with the reason on a bad address.
+void place(fdds::DomainParticipantQos& qos, const std::string& address, const std::string& server) {
+  if (!unicast_ipv4(address))
+    throw std::runtime_error("dds.address / HFC_DDS_ADDRESS '" + address + "' is not a unicast IPv4 address");
+  bool udp = false;
+  for (const auto& t : qos.transport().user_transports)
+    if (auto d = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t)) {
+      udp = true;
+      d->interfaceWhiteList = {address};
+    }
+  if (!udp) {
+    if (address != "127.0.0.1" || !server.empty())
+      throw std::runtime_error("dds.address and a discovery server need transport udp (shared memory stays on one host)");
+    return;
+  }
+  auto& b = qos.wire_protocol().builtin;
+  readdress(qos.wire_protocol().default_unicast_locator_list, address);
+  readdress(b.metatrafficUnicastLocatorList, address);
+  readdress(b.initialPeersList, address);
+  if (server.empty()) return;
+  const auto colon = server.rfind(':');
+  int port = 0;
+  try {
+    port = colon == std::string::npos ? 11811 : std::stoi(server.substr(colon + 1));
+  } catch (const std::exception&) {
+    port = 0;
+  }
+  const std::string ip = colon == std::string::npos ? server : server.substr(0, colon);
+  if (!unicast_ipv4(ip) || port <= 0 || port > 65535)
+    throw std::runtime_error("discovery server '" + server + "' (dds.discovery_server / ROS_DISCOVERY_SERVER) must be IP:PORT");
+  eprosima::fastrtps::rtps::RemoteServerAttributes remote;
+  remote.ReadguidPrefix("44.53.00.5f.45.50.52.4f.53.49.4d.41");  // server id 0 (Fast DDS convention)
+  Locator_t l;
+  IPLocator::setIPv4(l, ip);
+  l.port = static_cast<uint32_t>(port);
+  remote.metatrafficUnicastLocatorList.push_back(l);
+  b.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  b.discovery_config.m_DiscoveryServers.push_back(remote);
+  b.initialPeersList.clear();
 }
 
 }  // namespace
@@ -69,6 +134,9 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
                              "; hfc only runs on loopback or shared memory");
   // Unicast discovery tries maxInitialPeersRange ports per peer address; with more participants on a
   // host than that, pairs silently never match.
+  place(qos, env_or("HFC_DDS_ADDRESS", cfg.address), env_or("ROS_DISCOVERY_SERVER", cfg.discovery_server));
+  if (const std::string why = loopback_problem(qos); !why.empty())
+    throw std::runtime_error("DDS participant profile '" + profile_ + "' refused after placing it: " + why);
   const uint32_t range = static_cast<uint32_t>(2 * swarm_size + 8);
   for (const auto& t : qos.transport().user_transports)
     if (auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t))

@@ -29,6 +29,16 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(faults_equality_udp 113 900 equality udp config/faults/mixed.yaml)
   hfc_swarm_test(kill_restart 114 1200 kill_restart)
   hfc_swarm_test(hostile 115 300 hostile)
+  # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
+  set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
+  foreach(netns_case multihost:116 netfaults:117)
+    string(REPLACE ":" ";" parts ${netns_case})
+    list(GET parts 0 case)
+    list(GET parts 1 domain)
+    add_test(NAME dds_netns_${case} COMMAND ${HFC_NETNS_TEST} ${domain} ${case})
+    set_tests_properties(dds_netns_${case} PROPERTIES LABELS "integration;dds;netns" TIMEOUT 1500 RUN_SERIAL TRUE
+                         SKIP_RETURN_CODE 77)
+  endforeach()
 endif()
 
 add_test(NAME hfc_plot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/plot_test.sh ${PROJECT_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

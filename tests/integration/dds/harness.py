@@ -73,6 +73,18 @@ class Procs:
                 raise Fail("%s (pid %d) still running after %.0f s; log:\n%s" % (p.hfc_name, p.pid, timeout, tail(p.hfc_log)))
         return {p.hfc_name: p.returncode for p in self.procs}
 
+    def wait_all_but(self, exclude, timeout):
+        """wait_all for every process not named in `exclude` (servers that run until teardown)."""
+        end = time.time() + timeout
+        for p in self.procs:
+            if p.hfc_name in exclude:
+                continue
+            try:
+                p.wait(max(0.1, end - time.time()))
+            except subprocess.TimeoutExpired:
+                raise Fail("%s (pid %d) still running after %.0f s; log:\n%s" % (p.hfc_name, p.pid, timeout, tail(p.hfc_log)))
+        return {p.hfc_name: p.returncode for p in self.procs if p.hfc_name not in exclude}
+
     def __enter__(self):
         return self
 

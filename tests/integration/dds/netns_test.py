@@ -1,0 +1,259 @@
+"""The swarm across "hosts": network namespaces joined by a bridge, UDP only, discovery over a Fast DDS
+discovery server on the veth addresses (run with /usr/bin/python3, as root).
+
+Each test creates its namespaces, veths and bridge itself, with addresses only on those veths
+(10.77.<n>.0/24, nothing routed), and removes them on exit, even when it fails.  Where namespaces
+cannot be created (not root, no `ip netns`), it prints why and exits 77, which ctest reports as skipped.
+
+  multihost   DS host, plant + monitor host, agents 1-3 and 4-6 on two more hosts, the same configs and
+              profiles that docker compose uses: the 20 s lockstep run equals hfc_sim's to 1e-9.  Then a
+              second run kills the discovery server at t = 5 s: matched participants keep talking (the
+              server only brokers discovery), the run completes, and it is still exact.
+  netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
+              down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
+              error re-converges.
+"""
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+import harness
+from harness import check, Fail
+
+PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+SKIP = 77
+
+
+def run(*cmd, check_rc=True):
+    p = subprocess.run(list(cmd), capture_output=True, text=True)
+    if check_rc and p.returncode != 0:
+        raise Fail("%s failed (%d): %s" % (" ".join(cmd), p.returncode, p.stderr.strip()))
+    return p
+
+
+class Hosts:
+    """Namespaces hfc<tag>-<name>, each with one veth (v0) into a bridge kept in its own namespace."""
+
+    def __init__(self, subnet, names):
+        self.tag = "%d" % os.getpid()
+        self.subnet = subnet
+        self.bridge_ns = "hfc%s-br" % self.tag
+        self.names = names
+        self.ns = {}
+        self.addr = {}
+
+    def __enter__(self):
+        try:
+            run("ip", "netns", "add", self.bridge_ns)
+            run("ip", "netns", "exec", self.bridge_ns, "ip", "link", "add", "br0", "type", "bridge")
+            run("ip", "netns", "exec", self.bridge_ns, "ip", "link", "set", "br0", "up")
+            for n, name in enumerate(self.names, start=1):
+                ns = "hfc%s-%s" % (self.tag, name)
+                run("ip", "netns", "add", ns)
+                self.ns[name] = ns
+                peer = "p%d" % n
+                run("ip", "netns", "exec", ns, "ip", "link", "add", "v0", "type", "veth", "peer", "name", peer)
+                run("ip", "netns", "exec", ns, "ip", "link", "set", peer, "netns", self.bridge_ns)
+                run("ip", "netns", "exec", self.bridge_ns, "ip", "link", "set", peer, "master", "br0")
+                run("ip", "netns", "exec", self.bridge_ns, "ip", "link", "set", peer, "up")
+                self.addr[name] = "%s.%d" % (self.subnet, n)
+                run("ip", "netns", "exec", ns, "ip", "addr", "add", self.addr[name] + "/24", "dev", "v0")
+                run("ip", "netns", "exec", ns, "ip", "link", "set", "v0", "up")
+                run("ip", "netns", "exec", ns, "ip", "link", "set", "lo", "up")
+        except BaseException:
+            self.__exit__()
+            raise
+        return self
+
+    def __exit__(self, *exc):
+        for ns in list(self.ns.values()) + [self.bridge_ns]:
+            run("ip", "netns", "del", ns, check_rc=False)
+        left = [n for n in run("ip", "netns", "list", check_rc=False).stdout.split() if n.startswith("hfc%s-" % self.tag)]
+        if left:
+            print("warning: namespaces left behind: %s" % left)
+        return False
+
+    def cmd(self, name, env, args):
+        """argv running `args` in host `name` with the given environment (ip netns exec keeps the PID)."""
+        return ["ip", "netns", "exec", self.ns[name], "env"] + ["%s=%s" % kv for kv in env.items()] + args
+
+
+def namespaces_usable():
+    if os.geteuid() != 0:
+        return "not root"
+    if not shutil.which("ip"):
+        return "no ip (iproute2)"
+    probe = "hfcprobe%d" % os.getpid()
+    p = subprocess.run(["ip", "netns", "add", probe], capture_output=True, text=True)
+    if p.returncode != 0:
+        return "ip netns add failed: " + p.stderr.strip()
+    subprocess.run(["ip", "netns", "del", probe], capture_output=True)
+    return None
+
+
+def server_xml(path, address, port=11811):
+    """The discovery server's profile: server id 0, UDP whitelisted to its own veth address only."""
+    with open(path, "w") as f:
+        f.write("""<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>ds_udp</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList><address>%(a)s</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="hfc_discovery_server" is_default_profile="true">
+      <rtps>
+        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports><transport_id>ds_udp</transport_id></userTransports>
+        <builtin>
+          <discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>%(a)s</address><port>%(p)d</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+""" % {"a": address, "p": port})
+
+
+class Swarm:
+    """The discovery server, plant + monitor, and agents 1-3 / 4-6, each launched in its host."""
+
+    HOSTS = ["ds", "plant", "agents_a", "agents_b"]
+
+    def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True):
+        self.hosts, self.procs, self.tmp = hosts, procs, tmp
+        ds = hosts.addr["ds"] + ":11811"
+        server_xml(os.path.join(tmp, "ds.xml"), hosts.addr["ds"])
+        self.ds = procs.start("ds", hosts.cmd("ds", {}, ["fast-discovery-server", "-x", os.path.join(tmp, "ds.xml")]), tmp)
+        time.sleep(0.5)
+        launch = os.path.join(bin_dir, "hfc_launch")
+        common = ["--config", config, "--transport", "udp", "--domain", str(domain), "--duration", str(duration)]
+        self.out = os.path.join(tmp, "dds")
+        for host, only in (("plant", "plant,monitor"), ("agents_a", "1,2,3"), ("agents_b", "4,5,6")):
+            env = {"HFC_DDS_ADDRESS": hosts.addr[host], "ROS_DISCOVERY_SERVER": ds}
+            extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == "plant" else []
+            procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--only", only] + extra), tmp)
+
+    def log(self, host="plant"):
+        return os.path.join(self.tmp, "launch-%s.log" % host)
+
+    def wait(self, timeout):
+        codes = self.procs.wait_all_but(["ds"], timeout)
+        for name, code in codes.items():
+            check(code == 0, "%s exited %s:\n%s" % (name, code, harness.tail(os.path.join(self.tmp, name + ".log"))))
+        return codes
+
+
+def sim_time(log_path):
+    t = -1.0
+    try:
+        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
+            t = float(m.group(1))
+    except FileNotFoundError:
+        pass
+    return t
+
+
+def wait_until(pred, what, procs, timeout=300):
+    end = time.time() + timeout
+    while not pred():
+        for p in procs.procs:
+            check(p.poll() is None, "%s exited early (%s) while waiting for %s:\n%s" % (
+                p.hfc_name, p.returncode, what, harness.tail(p.hfc_log)))
+        check(time.time() < end, "timed out waiting for " + what)
+        time.sleep(0.05)
+
+
+def multihost(bin_dir, domain):
+    with tempfile.TemporaryDirectory() as tmp:
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        with Hosts("10.77.1", Swarm.HOSTS) as hosts:
+            # 1. Exact across hosts.
+            with harness.Procs() as procs:
+                t0 = time.time()
+                swarm = Swarm(hosts, procs, bin_dir, tmp, domain, PAPER, 20)
+                swarm.wait(900)
+                worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
+                ready = re.search(r"\[plant *\] \[([0-9:.]+)\] \[info\] all 6 agents ready", open(swarm.log()).read())
+                print("4 hosts (%s): %d rows equal to hfc_sim, max relative difference %.3g (%.0f s wall)" % (
+                    ", ".join("%s %s" % kv for kv in hosts.addr.items()), rows, worst, time.time() - t0))
+            # 2. The discovery server dies mid-run.
+            tmp2 = os.path.join(tmp, "ds_kill")
+            os.mkdir(tmp2)
+            with harness.Procs() as procs:
+                swarm = Swarm(hosts, procs, bin_dir, tmp2, domain, PAPER, 20, quiet=False)
+                wait_until(lambda: sim_time(swarm.log()) >= 5.0, "t = 5 s", procs)
+                swarm.ds.send_signal(signal.SIGTERM)
+                swarm.ds.wait(10)
+                killed_at = sim_time(swarm.log())
+                swarm.wait(900)
+                worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
+                print("discovery server killed at t = %.1f s: the matched swarm flew on; %d rows still equal "
+                      "(max relative difference %.3g)" % (killed_at, rows, worst))
+
+
+def netfaults(bin_dir, domain):
+    duration = 70
+    with tempfile.TemporaryDirectory() as tmp, Hosts("10.77.2", Swarm.HOSTS) as hosts, harness.Procs() as procs:
+        cfg = os.path.join(tmp, "scenario.yaml")
+        with open(cfg, "w") as f:
+            f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)
+        swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False)
+        log = swarm.log()
+        wait_until(lambda: sim_time(log) >= 5.0, "t = 5 s", procs)
+        a = hosts.ns["agents_a"]
+        nft = ["ip", "netns", "exec", a, "nft"]
+        run(*nft, "add", "table", "inet", "hfc_lossy")
+        run(*nft, "add", "chain", "inet", "hfc_lossy", "out", "{ type filter hook output priority 0 ; }")
+        run(*nft, "add", "rule", "inet", "hfc_lossy", "out", "oifname", "v0", "meta", "l4proto", "udp", "numgen",
+            "random", "mod", "100", "<", "30", "counter", "drop")
+        t_loss = sim_time(log)
+        time.sleep(10)
+        counters = run(*nft, "list", "table", "inet", "hfc_lossy").stdout
+        run(*nft, "delete", "table", "inet", "hfc_lossy")
+        dropped = re.search(r"counter packets (\d+)", counters)
+        t_cut = sim_time(log)
+        run("ip", "netns", "exec", a, "ip", "link", "set", "v0", "down")
+        time.sleep(5)
+        run("ip", "netns", "exec", a, "ip", "link", "set", "v0", "up")
+        t_up = sim_time(log)
+        swarm.wait(1200)
+        text = open(log).read()
+        lines = re.findall(r"\[monitor\] t +([0-9.]+) / .*edges: (\d+) stale, (\d+) lost", text)
+        states = [(float(t), int(s), int(l)) for t, s, l in lines]
+        check(any(s > 0 for t, s, l in states if t >= t_loss), "no edge went STALE:\n" + text[-3000:])
+        check(any(l > 0 for t, s, l in states if t >= t_cut), "no edge went LOST:\n" + text[-3000:])
+        check(states and states[-1][1] == 0 and states[-1][2] == 0, "edges not ALIVE at the end: %s" % states[-3:])
+        s = json.load(open(os.path.join(swarm.out, "summary.json")))
+        check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s diverged %s" % (s["steps"], s["diverged"]))
+        final = s["bounds"]["formation_error"]
+        check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        print("30 %% loss from t = %.1f s (%s packets dropped), link down from t = %.1f s to %.1f s; edges went "
+              "STALE and LOST and came back; formation error bound at the end %.3g m" % (
+                  t_loss, dropped.group(1) if dropped else "?", t_cut, t_up, final))
+
+
+CASES = {"multihost": multihost, "netfaults": netfaults}
+
+if __name__ == "__main__":
+    why = namespaces_usable()
+    if why:
+        print("SKIP: network namespaces cannot be created here (%s)" % why)
+        sys.exit(SKIP)
+    bin_dir, domain, case = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+    sys.exit(harness.run_test(CASES[case], bin_dir, domain, *sys.argv[4:]))
