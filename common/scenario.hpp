@@ -36,9 +36,8 @@ struct DdsConfig {
   /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
   /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.
   std::string address = "127.0.0.1";
-  /// UDP only: "IP:PORT" of a Fast DDS discovery server (server id 0); empty: simple discovery over
-  /// the profile's unicast initial peers.  Env ROS_DISCOVERY_SERVER (Fast DDS's convention) overrides.
-  std::string discovery_server;
+  // Simple discovery across hosts lists every host's address in env HFC_DDS_PEERS (comma-separated):
+  // they replace the profile's unicast initial peers.
 };
 
 struct Scenario {

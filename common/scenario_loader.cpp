@@ -363,7 +363,6 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     d.read("edge_stale_after", s.dds.edge_stale_after, false, positive());
     d.read("edge_lost_after", s.dds.edge_lost_after, false, positive());
     d.read("address", s.dds.address);
-    d.read("discovery_server", s.dds.discovery_server);
     if (s.dds.edge_lost_after <= s.dds.edge_stale_after)
       d.report("edge_lost_after", "must be greater than dds.edge_stale_after");
     d.finish();

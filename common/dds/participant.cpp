@@ -1,8 +1,10 @@
 #include "common/dds/participant.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -61,9 +63,9 @@ void readdress(List& list, const std::string& address) {
     if (IPLocator::toIPv4string(l) == "127.0.0.1") IPLocator::setIPv4(l, address);
 }
 
-/// Moves a UDP profile from 127.0.0.1 to `address`, and makes it a client of `server` ("IP:PORT") if
-/// one is given.  Throws with the reason on a bad address.
-void place(fdds::DomainParticipantQos& qos, const std::string& address, const std::string& server) {
+/// Moves a UDP profile from 127.0.0.1 to `address` and, if given, replaces its initial peers by
+/// `peers` (one address per host).  Throws with the reason on a bad address.
+void place(fdds::DomainParticipantQos& qos, const std::string& address, const std::vector<std::string>& peers) {
   if (!unicast_ipv4(address))
     throw std::runtime_error("dds.address / HFC_DDS_ADDRESS '" + address + "' is not a unicast IPv4 address");
   bool udp = false;
@@ -73,34 +75,23 @@ void place(fdds::DomainParticipantQos& qos, const std::string& address, const st
       d->interfaceWhiteList = {address};
     }
   if (!udp) {
-    if (address != "127.0.0.1" || !server.empty())
-      throw std::runtime_error("dds.address and a discovery server need transport udp (shared memory stays on one host)");
+    if (address != "127.0.0.1" || !peers.empty())
+      throw std::runtime_error("dds.address and HFC_DDS_PEERS need transport udp (shared memory stays on one host)");
     return;
   }
   auto& b = qos.wire_protocol().builtin;
   readdress(qos.wire_protocol().default_unicast_locator_list, address);
   readdress(b.metatrafficUnicastLocatorList, address);
   readdress(b.initialPeersList, address);
-  if (server.empty()) return;
-  const auto colon = server.rfind(':');
-  int port = 0;
-  try {
-    port = colon == std::string::npos ? 11811 : std::stoi(server.substr(colon + 1));
-  } catch (const std::exception&) {
-    port = 0;
+  if (!peers.empty()) {  // simple discovery across hosts: every host's address is an initial peer
+    b.initialPeersList.clear();
+    for (const std::string& p : peers) {
+      if (!unicast_ipv4(p)) throw std::runtime_error("dds.peers / HFC_DDS_PEERS: '" + p + "' is not a unicast IPv4 address");
+      Locator_t l;
+      IPLocator::setIPv4(l, p);
+      b.initialPeersList.push_back(l);
+    }
   }
-  const std::string ip = colon == std::string::npos ? server : server.substr(0, colon);
-  if (!unicast_ipv4(ip) || port <= 0 || port > 65535)
-    throw std::runtime_error("discovery server '" + server + "' (dds.discovery_server / ROS_DISCOVERY_SERVER) must be IP:PORT");
-  eprosima::fastrtps::rtps::RemoteServerAttributes remote;
-  remote.ReadguidPrefix("44.53.00.5f.45.50.52.4f.53.49.4d.41");  // server id 0 (Fast DDS convention)
-  Locator_t l;
-  IPLocator::setIPv4(l, ip);
-  l.port = static_cast<uint32_t>(port);
-  remote.metatrafficUnicastLocatorList.push_back(l);
-  b.discovery_config.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
-  b.discovery_config.m_DiscoveryServers.push_back(remote);
-  b.initialPeersList.clear();
 }
 
 }  // namespace
@@ -134,7 +125,20 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
                              "; hfc only runs on loopback or shared memory");
   // Unicast discovery tries maxInitialPeersRange ports per peer address; with more participants on a
   // host than that, pairs silently never match.
-  place(qos, env_or("HFC_DDS_ADDRESS", cfg.address), env_or("ROS_DISCOVERY_SERVER", cfg.discovery_server));
+  std::vector<std::string> peers;
+  if (const char* env = std::getenv("HFC_DDS_PEERS"); env && *env) {
+    std::string item;
+    for (const char* c = env;; ++c) {
+      if (*c == ',' || *c == '\0') {
+        if (!item.empty()) peers.push_back(item);
+        item.clear();
+        if (*c == '\0') break;
+      } else if (*c != ' ') {
+        item += *c;
+      }
+    }
+  }
+  place(qos, env_or("HFC_DDS_ADDRESS", cfg.address), peers);
   if (const std::string why = loopback_problem(qos); !why.empty())
     throw std::runtime_error("DDS participant profile '" + profile_ + "' refused after placing it: " + why);
   const uint32_t range = static_cast<uint32_t>(2 * swarm_size + 8);

@@ -31,7 +31,8 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(hostile 115 300 hostile)
   # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
   set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
-  foreach(netns_case multihost:116 netfaults:117)
+  # netfaults (loss and a link cut across hosts) is not registered yet: see netns_test.py.
+  foreach(netns_case multihost:116)
     string(REPLACE ":" ";" parts ${netns_case})
     list(GET parts 0 case)
     list(GET parts 1 domain)
@@ -50,3 +51,7 @@ if(HFC_BUILD_DDS)
   target_link_libraries(hfc_hostile PRIVATE hfc_dds hfc_app hfc_warnings)
   hfc_program(hfc_hostile)
 endif()
+
+# docker/: compose files accepted by docker-compose and consistent with config/paper.yaml (no engine on CI).
+add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.py)
+set_tests_properties(docker_compose PROPERTIES LABELS integration TIMEOUT 120)

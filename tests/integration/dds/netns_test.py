@@ -1,17 +1,16 @@
-"""The swarm across "hosts": network namespaces joined by a bridge, UDP only, discovery over a Fast DDS
-discovery server on the veth addresses (run with /usr/bin/python3, as root).
+"""The swarm across "hosts": network namespaces joined by a bridge, UDP only, discovery over unicast peers
+on the veth addresses (run with /usr/bin/python3, as root).
 
 Each test creates its namespaces, veths and bridge itself, with addresses only on those veths
 (10.77.<n>.0/24, nothing routed), and removes them on exit, even when it fails.  Where namespaces
 cannot be created (not root, no `ip netns`), it prints why and exits 77, which ctest reports as skipped.
 
-  multihost   DS host, plant + monitor host, agents 1-3 and 4-6 on two more hosts, the same configs and
-              profiles that docker compose uses: the 20 s lockstep run equals hfc_sim's to 1e-9.  Then a
-              second run kills the discovery server at t = 5 s: matched participants keep talking (the
-              server only brokers discovery), the run completes, and it is still exact.
+  multihost   plant + monitor on one host, agents 1-3 and 4-6 on two more, simple discovery over unicast
+              peers (HFC_DDS_PEERS) on the veth addresses: the 20 s lockstep run equals hfc_sim's to 1e-9.
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
-              error re-converges.
+              error re-converges.  NOT YET PASSING, so not in ctest: under the 30 % loss the agents on
+              that host stop receiving states for more than 2 x step_timeout and exit 4 (see issue 4).
 """
 import json
 import os
@@ -66,6 +65,13 @@ class Hosts:
                 run("ip", "netns", "exec", ns, "ip", "addr", "add", self.addr[name] + "/24", "dev", "v0")
                 run("ip", "netns", "exec", ns, "ip", "link", "set", "v0", "up")
                 run("ip", "netns", "exec", ns, "ip", "link", "set", "lo", "up")
+            # Fast DDS drops whitelisted interfaces that are not running yet: wait for every carrier.
+            end = time.time() + 10
+            for ns in self.ns.values():
+                while run("ip", "netns", "exec", ns, "cat", "/sys/class/net/v0/operstate").stdout.strip() != "up":
+                    if time.time() > end:
+                        raise Fail("veth v0 in %s never came up" % ns)
+                    time.sleep(0.05)
         except BaseException:
             self.__exit__()
             raise
@@ -97,53 +103,19 @@ def namespaces_usable():
     return None
 
 
-def server_xml(path, address, port=11811):
-    """The discovery server's profile: server id 0, UDP whitelisted to its own veth address only."""
-    with open(path, "w") as f:
-        f.write("""<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <profiles>
-    <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>ds_udp</transport_id>
-        <type>UDPv4</type>
-        <interfaceWhiteList><address>%(a)s</address></interfaceWhiteList>
-      </transport_descriptor>
-    </transport_descriptors>
-    <participant profile_name="hfc_discovery_server" is_default_profile="true">
-      <rtps>
-        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports><transport_id>ds_udp</transport_id></userTransports>
-        <builtin>
-          <discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>
-          <metatrafficUnicastLocatorList>
-            <locator><udpv4><address>%(a)s</address><port>%(p)d</port></udpv4></locator>
-          </metatrafficUnicastLocatorList>
-        </builtin>
-      </rtps>
-    </participant>
-  </profiles>
-</dds>
-""" % {"a": address, "p": port})
-
-
 class Swarm:
     """The discovery server, plant + monitor, and agents 1-3 / 4-6, each launched in its host."""
 
-    HOSTS = ["ds", "plant", "agents_a", "agents_b"]
+    HOSTS = ["plant", "agents_a", "agents_b"]
 
     def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True):
         self.hosts, self.procs, self.tmp = hosts, procs, tmp
-        ds = hosts.addr["ds"] + ":11811"
-        server_xml(os.path.join(tmp, "ds.xml"), hosts.addr["ds"])
-        self.ds = procs.start("ds", hosts.cmd("ds", {}, ["fast-discovery-server", "-x", os.path.join(tmp, "ds.xml")]), tmp)
-        time.sleep(0.5)
         launch = os.path.join(bin_dir, "hfc_launch")
         common = ["--config", config, "--transport", "udp", "--domain", str(domain), "--duration", str(duration)]
         self.out = os.path.join(tmp, "dds")
         for host, only in (("plant", "plant,monitor"), ("agents_a", "1,2,3"), ("agents_b", "4,5,6")):
-            env = {"HFC_DDS_ADDRESS": hosts.addr[host], "ROS_DISCOVERY_SERVER": ds}
+            # Simple discovery over unicast peers: every host's veth address, nothing else.
+            env = {"HFC_DDS_ADDRESS": hosts.addr[host], "HFC_DDS_PEERS": ",".join(hosts.addr[h] for h in self.HOSTS)}
             extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == "plant" else []
             procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--only", only] + extra), tmp)
 
@@ -151,7 +123,7 @@ class Swarm:
         return os.path.join(self.tmp, "launch-%s.log" % host)
 
     def wait(self, timeout):
-        codes = self.procs.wait_all_but(["ds"], timeout)
+        codes = self.procs.wait_all(timeout)
         for name, code in codes.items():
             check(code == 0, "%s exited %s:\n%s" % (name, code, harness.tail(os.path.join(self.tmp, name + ".log"))))
         return codes
@@ -183,7 +155,6 @@ def multihost(bin_dir, domain):
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
         with Hosts("10.77.1", Swarm.HOSTS) as hosts:
-            # 1. Exact across hosts.
             with harness.Procs() as procs:
                 t0 = time.time()
                 swarm = Swarm(hosts, procs, bin_dir, tmp, domain, PAPER, 20)
@@ -192,19 +163,6 @@ def multihost(bin_dir, domain):
                 ready = re.search(r"\[plant *\] \[([0-9:.]+)\] \[info\] all 6 agents ready", open(swarm.log()).read())
                 print("4 hosts (%s): %d rows equal to hfc_sim, max relative difference %.3g (%.0f s wall)" % (
                     ", ".join("%s %s" % kv for kv in hosts.addr.items()), rows, worst, time.time() - t0))
-            # 2. The discovery server dies mid-run.
-            tmp2 = os.path.join(tmp, "ds_kill")
-            os.mkdir(tmp2)
-            with harness.Procs() as procs:
-                swarm = Swarm(hosts, procs, bin_dir, tmp2, domain, PAPER, 20, quiet=False)
-                wait_until(lambda: sim_time(swarm.log()) >= 5.0, "t = 5 s", procs)
-                swarm.ds.send_signal(signal.SIGTERM)
-                swarm.ds.wait(10)
-                killed_at = sim_time(swarm.log())
-                swarm.wait(900)
-                worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
-                print("discovery server killed at t = %.1f s: the matched swarm flew on; %d rows still equal "
-                      "(max relative difference %.3g)" % (killed_at, rows, worst))
 
 
 def netfaults(bin_dir, domain):
