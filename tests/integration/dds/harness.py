@@ -10,6 +10,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -186,6 +187,17 @@ def close(a, b, tol):
     if a is None or b is None or isinstance(a, bool):
         return a == b
     return abs(a - b) <= tol * max(1.0, abs(a))
+
+
+def sim_time(log_path):
+    """The newest simulated time the monitor's line view printed into a launch log, or -1."""
+    t = -1.0
+    try:
+        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
+            t = float(m.group(1))
+    except FileNotFoundError:
+        pass
+    return t
 
 
 def run_test(fn, *args):

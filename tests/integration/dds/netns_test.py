@@ -129,16 +129,6 @@ class Swarm:
         return codes
 
 
-def sim_time(log_path):
-    t = -1.0
-    try:
-        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
-            t = float(m.group(1))
-    except FileNotFoundError:
-        pass
-    return t
-
-
 def wait_until(pred, what, procs, timeout=300):
     end = time.time() + timeout
     while not pred():
@@ -173,23 +163,23 @@ def netfaults(bin_dir, domain):
             f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)
         swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False)
         log = swarm.log()
-        wait_until(lambda: sim_time(log) >= 5.0, "t = 5 s", procs)
+        wait_until(lambda: harness.sim_time(log) >= 5.0, "t = 5 s", procs)
         a = hosts.ns["agents_a"]
         nft = ["ip", "netns", "exec", a, "nft"]
         run(*nft, "add", "table", "inet", "hfc_lossy")
         run(*nft, "add", "chain", "inet", "hfc_lossy", "out", "{ type filter hook output priority 0 ; }")
         run(*nft, "add", "rule", "inet", "hfc_lossy", "out", "oifname", "v0", "meta", "l4proto", "udp", "numgen",
             "random", "mod", "100", "<", "30", "counter", "drop")
-        t_loss = sim_time(log)
+        t_loss = harness.sim_time(log)
         time.sleep(10)
         counters = run(*nft, "list", "table", "inet", "hfc_lossy").stdout
         run(*nft, "delete", "table", "inet", "hfc_lossy")
         dropped = re.search(r"counter packets (\d+)", counters)
-        t_cut = sim_time(log)
+        t_cut = harness.sim_time(log)
         run("ip", "netns", "exec", a, "ip", "link", "set", "v0", "down")
         time.sleep(5)
         run("ip", "netns", "exec", a, "ip", "link", "set", "v0", "up")
-        t_up = sim_time(log)
+        t_up = harness.sim_time(log)
         swarm.wait(1200)
         text = open(log).read()
         lines = re.findall(r"\[monitor\] t +([0-9.]+) / .*edges: (\d+) stale, (\d+) lost", text)

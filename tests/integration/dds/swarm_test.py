@@ -205,24 +205,13 @@ def realtime(bin_dir, domain):
         print("3 s in %.2f s of wall time, %s held, %s deadline misses" % (wall, m.group(2), m.group(3)))
 
 
-def sim_time(log_path):
-    """The newest simulated time the monitor's line view printed (launch log), or -1."""
-    t = -1.0
-    try:
-        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
-            t = float(m.group(1))
-    except FileNotFoundError:
-        pass
-    return t
-
-
 def wait_sim_time(log_path, t, procs, timeout=300):
     end = time.time() + timeout
-    while sim_time(log_path) < t:
+    while harness.sim_time(log_path) < t:
         for p in procs.procs:
             check(p.poll() is None or p.hfc_name == "agent-3", "%s exited early (%s):\n%s" % (
                 p.hfc_name, p.returncode, harness.tail(p.hfc_log)))
-        check(time.time() < end, "simulated time %.2f s never reached %.1f s" % (sim_time(log_path), t))
+        check(time.time() < end, "simulated time %.2f s never reached %.1f s" % (harness.sim_time(log_path), t))
         time.sleep(0.05)
 
 
@@ -242,10 +231,10 @@ def kill_restart(bin_dir, domain):
         wait_sim_time(log, 20.0, procs)
         first.send_signal(signal.SIGKILL)
         first.wait()
-        killed_at = sim_time(log)
+        killed_at = harness.sim_time(log)
         wait_sim_time(log, 25.0, procs)
         second = agent("agent-3-again")
-        restarted_at = sim_time(log)
+        restarted_at = harness.sim_time(log)
         codes = procs.wait_all(900)
         check(codes["launch"] == 0 and codes["agent-3-again"] == 0, "exit codes %s:\n%s\n%s" % (
             codes, harness.tail(log), harness.tail(second.hfc_log)))
