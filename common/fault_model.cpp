@@ -61,4 +61,17 @@ bool LinkFaults::dropped(std::int64_t k) {
   return result;
 }
 
+const char* reject_name(CommandReject r) {
+  switch (r) {
+    case CommandReject::kNone: return "none";
+    case CommandReject::kNonFinite: return "non_finite";
+    case CommandReject::kUnknownUav: return "unknown_uav";
+    case CommandReject::kPastStep: return "past_step";
+    case CommandReject::kFutureStep: return "future_step";
+    case CommandReject::kForceLimit: return "force_limit";
+    case CommandReject::kImpostor: return "impostor";
+  }
+  return "?";
+}
+
 }  // namespace hfc

@@ -32,6 +32,12 @@ struct FaultSpec {
   bool any() const { return drop > 0.0 || burst() || delay_steps > 0 || !blackouts.empty(); }
 };
 
+/// Why the plant rejected a command sample (plant/command_arbiter.hpp); reported by the monitor.
+enum class CommandReject { kNone, kNonFinite, kUnknownUav, kPastStep, kFutureStep, kForceLimit, kImpostor };
+inline constexpr int kCommandRejectReasons = 7;
+/// The reason's key in summary.json (`faults.rejected`).
+const char* reject_name(CommandReject r);
+
 /// What the plant does with a UAV whose commands stopped (after FaultsConfig::command_timeout).
 ///   kHover      altitude-level thrust m g, zero torque: under the Section 4 torque disturbances the
 ///               airframe tips past 25 deg within 4 s and falls (measured; see README)

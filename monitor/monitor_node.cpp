@@ -19,8 +19,8 @@
 #include "common/motor_mixer.hpp"
 #include "common/scenario_loader.hpp"
 #include "idl/hfcPubSubTypes.h"
+#include "common/fault_model.hpp"
 #include "monitor/fault_report.hpp"
-#include "plant/command_arbiter.hpp"
 #include "monitor/console_view.hpp"
 #include "monitor/run_recorder.hpp"
 
@@ -267,8 +267,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     if (plant_seen) {
       for (const msg::CommandLinkCounts& c : plant_seen->commands())
         rep.command[c.uav_id()] = {{c.injected_iid(), c.injected_burst(), c.injected_blackout()}, c.held(), c.failsafe()};
-      for (int r = 1; r < plant::CommandArbiter::kRejectReasons; ++r)
-        rep.rejected[plant::CommandArbiter::name(static_cast<plant::CommandArbiter::Reject>(r))] =
+      for (int r = 1; r < kCommandRejectReasons; ++r)
+        rep.rejected[reject_name(static_cast<CommandReject>(r))] =
             plant_seen->rejected()[static_cast<size_t>(r)];
     }
     return rep;

@@ -8,19 +8,6 @@
 
 namespace hfc::plant {
 
-const char* CommandArbiter::name(Reject r) {
-  switch (r) {
-    case Reject::kNone: return "none";
-    case Reject::kNonFinite: return "non_finite";
-    case Reject::kUnknownUav: return "unknown_uav";
-    case Reject::kPastStep: return "past_step";
-    case Reject::kFutureStep: return "future_step";
-    case Reject::kForceLimit: return "force_limit";
-    case Reject::kImpostor: return "impostor";
-  }
-  return "?";
-}
-
 CommandArbiter::CommandArbiter(const Scenario& s)
     : f_(s.faults),
       t_step_(s.t_step),

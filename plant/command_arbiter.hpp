@@ -26,9 +26,9 @@ enum class CommandMode { kFresh, kHeld, kFailsafe };
 
 class CommandArbiter {
  public:
-  enum class Reject { kNone, kNonFinite, kUnknownUav, kPastStep, kFutureStep, kForceLimit, kImpostor };
-  static constexpr int kRejectReasons = 7;
-  static const char* name(Reject r);
+  using Reject = CommandReject;
+  static constexpr int kRejectReasons = kCommandRejectReasons;
+  static const char* name(Reject r) { return reject_name(r); }
 
   explicit CommandArbiter(const Scenario& s);
 

@@ -41,10 +41,9 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         agent_prefix(static_cast<size_t>(n)),
         agent_seen(static_cast<size_t>(n)),
         lost(static_cast<size_t>(n), 0),
-        dropped(static_cast<size_t>(n), 0),
         dropped_steps(static_cast<size_t>(n)),
         lockstep(!scenario.dds.realtime),
-        fresh(static_cast<size_t>(n), 1),
+        modes(static_cast<size_t>(n), msg::UavMode::UAV_FLYING),
         agent_phase(static_cast<size_t>(n), -1),
         applied(static_cast<size_t>(n)) {
     using namespace hfc::msg;
@@ -121,7 +120,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
                     CommandArbiter::name(r));
         continue;
       }
-      if (dropped[static_cast<size_t>(id - 1)]) continue;  // an injected loss: it never arrived
+      if (dropped_steps[static_cast<size_t>(id - 1)].count(m.step())) continue;  // an injected loss: it never arrived
       commands[static_cast<size_t>(id - 1)][m.step()] = dds::get<4>(m.motor_forces());
     }
   }
@@ -130,7 +129,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   /// Every command step k waits for is in: not for an injected drop, nor for an agent marked lost.
   bool commands_complete(std::int64_t k) const {
     for (size_t i = 0; i < commands.size(); ++i)
-      if (!dropped[i] && !lost[i] && !commands[i].count(k)) return false;
+      if (!dropped_steps[i].count(k) && !lost[i] && !commands[i].count(k)) return false;
     return true;
   }
 
@@ -165,7 +164,8 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
                                 agent_phase[ui] == static_cast<int>(msg::AgentPhase::AGENT_FAILED) ||
                                 now - agent_seen[ui] > std::chrono::duration<double>(s.dds.edge_lost_after);
         if (!first_gone) {
-          ++impostor_status;
+          if (rejected_logged++ < 20)
+            log->warn("ignored a status claiming UAV {} from a second participant (pid {})", i + 1, m.pid());
           continue;
         }
         if (agent_phase[ui] >= 0) log->info("UAV {}: a new agent process (pid {}) takes over", i + 1, m.pid());
@@ -240,14 +240,14 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     for (int i = 0; i < n; ++i) {
       const UavState& x = plant.state(i);
       state.uav_id(static_cast<uint16_t>(i + 1));
-      state.command_applied(fresh[static_cast<size_t>(i)] != 0);
+      state.command_applied(modes[static_cast<size_t>(i)] == msg::UavMode::UAV_FLYING);
       dds::put<6>(state.x(), x.x);
       dds::put<6>(state.v(), x.v);
       dds::write(state_writers[static_cast<size_t>(i)], state, *log);
     }
   }
 
-  void publish_telemetry(const std::vector<msg::UavMode>& modes) {
+  void publish_telemetry() {
     if (!telemetry_writer) return;
     telemetry.step(plant.step_index());
     telemetry.t(plant.time());
@@ -290,7 +290,6 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     const auto t0 = Clock::now();
     auto rate_mark = t0;
     std::int64_t rate_steps = 0;
-    std::vector<msg::UavMode> modes(static_cast<size_t>(n), msg::UavMode::UAV_FLYING);
     round_trip_us.reserve(static_cast<size_t>(total));
     for (std::int64_t k = 0; k < total; ++k) {
       {
@@ -299,8 +298,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         // Injected command-link losses of step k are decisions: nobody waits for those commands.
         for (int i = 0; i < n; ++i) {
           auto& d = dropped_steps[static_cast<size_t>(i)];
-          dropped[static_cast<size_t>(i)] = arbiter.command_dropped(i, k);
-          if (dropped[static_cast<size_t>(i)]) d.insert(k);
+          if (arbiter.command_dropped(i, k)) d.insert(k);
           while (!d.empty() && *d.begin() < k - 10000) d.erase(d.begin());
         }
       }
@@ -331,13 +329,12 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
             lost[ui] = 0;
             log->info("step {}: UAV {} sends commands again", k, i + 1);
           }
-          if (!got && !dropped[ui] && !lost[ui]) {
+          if (!got && !dropped_steps[ui].count(k) && !lost[ui]) {
             late << " " << i + 1;
             if (lockstep) lost[ui] = 1;  // a dead or cut-off agent: stop waiting for it
           }
           const CommandArbiter::Applied a = arbiter.resolve(i, k, got ? &it->second : nullptr, &plant.state(i));
           applied[ui] = a.motor_forces;
-          fresh[ui] = a.mode == CommandMode::kFresh;
           modes[ui] = a.mode == CommandMode::kFresh  ? msg::UavMode::UAV_FLYING
                       : a.mode == CommandMode::kHeld ? msg::UavMode::UAV_HELD
                                                      : msg::UavMode::UAV_FAILSAFE;
@@ -354,7 +351,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
         }
       }
       round_trip_us.push_back(static_cast<float>(duration<double, std::micro>(Clock::now() - step_start).count()));
-      publish_telemetry(modes);
+      publish_telemetry();
       if (!plant.step(applied)) {
         log->error("diverged: non-finite state after step {} (t = {:.3f} s)", k, plant.time());
         publish_status(msg::PlantPhase::PLANT_FAILED, "diverged");
@@ -425,12 +422,10 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   std::vector<eprosima::fastrtps::rtps::GuidPrefix_t> agent_prefix;  // the participant of each UAV's agent
   std::vector<Clock::time_point> agent_seen;            // its last status
   std::vector<char> lost;                               // lockstep: not waited for (timed out)
-  std::vector<char> dropped;                            // step current_step's command: injected loss
   std::vector<std::set<std::int64_t>> dropped_steps;    // recent steps whose command was an injected loss
   bool lockstep = true;
-  std::vector<char> fresh;                              // the last step applied the agent's own command
+  std::vector<msg::UavMode> modes;                      // what the last step applied to each UAV
   bool rejoined = false;                                // a lost agent sent a command again
-  std::uint64_t impostor_status = 0;                    // AgentStatus samples from a second claimant
   std::uint64_t rejected_logged = 0;
   std::vector<int> agent_phase;                         // msg::AgentPhase, -1 before any status
   std::int64_t current_step = 0;
