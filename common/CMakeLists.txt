@@ -4,7 +4,7 @@ target_include_directories(hfc_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfc_common PUBLIC Eigen3::Eigen hfc_cxx_standard PRIVATE hfc_warnings)
 
 # A validated scenario (pure data).
-add_library(hfc_scenario scenario.cpp)
+add_library(hfc_scenario scenario.cpp discovery_servers.cpp)
 target_link_libraries(hfc_scenario PUBLIC hfc_common hfc_agents_core hfc_airframe PRIVATE hfc_warnings)
 
 # Loading scenarios from YAML, strictly.

@@ -38,6 +38,10 @@ struct DdsConfig {
   std::string address = "127.0.0.1";
   // Simple discovery across hosts lists every host's address in env HFC_DDS_PEERS (comma-separated):
   // they replace the profile's unicast initial peers.
+  /// UDP only: Fast DDS discovery servers, "IP[:PORT]" (port 11811 by default), ';'-separated, the
+  /// position being the server id (Fast DDS's ROS_DISCOVERY_SERVER convention; env ROS_DISCOVERY_SERVER
+  /// overrides).  Empty: simple discovery over unicast initial peers.
+  std::string discovery_server;
 };
 
 struct Scenario {

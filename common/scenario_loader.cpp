@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/discovery_servers.hpp"
 #include "common/yaml_reader.hpp"
 
 namespace hfc {
@@ -363,6 +364,14 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     d.read("edge_stale_after", s.dds.edge_stale_after, false, positive());
     d.read("edge_lost_after", s.dds.edge_lost_after, false, positive());
     d.read("address", s.dds.address);
+    d.read("discovery_server", s.dds.discovery_server);
+    if (!s.dds.discovery_server.empty()) {
+      try {
+        parse_discovery_servers(s.dds.discovery_server);
+      } catch (const std::invalid_argument& e) {
+        d.report("discovery_server", e.what());
+      }
+    }
     if (s.dds.edge_lost_after <= s.dds.edge_stale_after)
       d.report("edge_lost_after", "must be greater than dds.edge_stale_after");
     d.finish();

@@ -1,6 +1,8 @@
 // hfc_launch: starts the plant, one agent per UAV and the monitor as separate processes, prefixes each
 // child's output with its name, forwards Ctrl-C, reaps every child and exits non-zero naming the one
 // that failed.  `--only plant,monitor` leaves the agents to be started by hand (hfc_agent --uav N).
+// `--discovery-server` also starts a Fast DDS discovery server and makes every child its client; with
+// `--only server` a host runs nothing else (docker compose, several hosts).
 #include <poll.h>
 #include <signal.h>
 #include <unistd.h>
@@ -10,14 +12,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include <CLI/CLI.hpp>
 
 #include "common/app/process_main.hpp"
 #include "launch/child_process.hpp"
+#include "launch/discovery_server.hpp"
 #include "launch/shm_janitor.hpp"
 
 namespace {
@@ -50,10 +55,15 @@ int main(int argc, char** argv) {
   hfc::app::add_common_options(app, common);
   std::string out = "runs/launch";
   std::string only, stats;
-  bool no_monitor = false, quiet = false;
+  bool no_monitor = false, quiet = false, with_server = false;
   app.add_option("--out", out, "the monitor's output directory")->capture_default_str();
   app.add_option("--only", only,
-                 "start only these, comma-separated: plant, monitor, agents, or UAV ids (e.g. plant,monitor or 1,2)");
+                 "start only these, comma-separated: plant, monitor, agents, server (with --discovery-server), or "
+                 "UAV ids (e.g. plant,monitor or 1,2)");
+  app.add_flag("--discovery-server", with_server,
+               "start a Fast DDS discovery server (fast-discovery-server, id 0) and make every child its client. It "
+               "listens on the first entry of ROS_DISCOVERY_SERVER (or dds.discovery_server), else on "
+               "<dds.address>:11811; UDP only");
   app.add_flag("--no-monitor", no_monitor, "run without a monitor (plant and agents do not wait for one)");
   app.add_flag("--quiet", quiet, "pass --quiet to the monitor");
   app.add_option("--stats", stats, "pass --stats FILE to the plant (bench/)");
@@ -67,11 +77,11 @@ int main(int argc, char** argv) {
   if (!scenario) return hfc::app::kBadConfig;
 
   // Which processes to start.
-  bool want_plant = true, want_monitor = !no_monitor;
+  bool want_plant = true, want_monitor = !no_monitor, want_server = with_server;
   std::set<int> agents;
   for (int i = 1; i <= scenario->size(); ++i) agents.insert(i);
   if (!only.empty()) {
-    want_plant = want_monitor = false;
+    want_plant = want_monitor = want_server = false;
     agents.clear();
     std::stringstream ss(only);
     for (std::string item; std::getline(ss, item, ',');) {
@@ -79,6 +89,8 @@ int main(int argc, char** argv) {
         want_plant = true;
       } else if (item == "monitor") {
         want_monitor = !no_monitor;
+      } else if (item == "server" && with_server) {
+        want_server = true;
       } else if (item == "agents") {
         for (int i = 1; i <= scenario->size(); ++i) agents.insert(i);
       } else {
@@ -87,10 +99,39 @@ int main(int argc, char** argv) {
           if (id < 1 || id > scenario->size()) throw std::out_of_range(item);
           agents.insert(id);
         } catch (const std::exception&) {
-          log->error("--only: '{}' is not plant, monitor, agents or a UAV id in 1..{}", item, scenario->size());
+          log->error("--only: '{}' is not plant, monitor, agents, server (with --discovery-server) or a UAV id in 1..{}",
+                     item, scenario->size());
           return hfc::app::kBadConfig;
         }
       }
+    }
+  }
+
+  // The discovery server: where it listens, and every child its client (ROS_DISCOVERY_SERVER).
+  std::optional<hfc::DiscoveryServer> server;
+  std::string server_exe, server_xml;
+  if (with_server) {
+    if (scenario->dds.transport != "udp") {
+      log->error("--discovery-server needs transport udp (dds.transport or --transport udp)");
+      return hfc::app::kBadConfig;
+    }
+    const char* env_list = std::getenv("ROS_DISCOVERY_SERVER");
+    const char* env_address = std::getenv("HFC_DDS_ADDRESS");
+    std::string list = env_list && *env_list ? env_list : scenario->dds.discovery_server;
+    if (list.empty()) list = (env_address && *env_address ? std::string(env_address) : scenario->dds.address) + ":11811";
+    try {
+      const auto servers = hfc::parse_discovery_servers(list);
+      if (servers.front().id != 0) throw std::invalid_argument("'" + list + "' names no server 0");
+      server = servers.front();
+    } catch (const std::invalid_argument& e) {
+      log->error("--discovery-server: ROS_DISCOVERY_SERVER / dds.discovery_server {}", e.what());
+      return hfc::app::kBadConfig;
+    }
+    setenv("ROS_DISCOVERY_SERVER", list.c_str(), 1);
+    server_exe = hfc::launch::find_discovery_server_binary();
+    if (want_server && server_exe.empty()) {
+      log->error("--discovery-server: fast-discovery-server is not on PATH (Debian package fastdds-tools)");
+      return hfc::app::kFailure;
     }
   }
 
@@ -127,6 +168,13 @@ int main(int argc, char** argv) {
     log->info("processes log to {}; the monitor takes the terminal", processes_log);
   }
   std::vector<std::string> errors_seen;
+  // Removes the server's profile however the launcher leaves.
+  struct Remove {
+    std::string path;
+    ~Remove() {
+      if (!path.empty()) std::filesystem::remove(path);
+    }
+  } server_profile;
   auto start = [&](const std::string& name, const std::string& exe, std::vector<std::string> extra, bool pipe_out = true) {
     std::vector<std::string> args{(bin / exe).string()};
     args.insert(args.end(), shared.begin(), shared.end());
@@ -135,7 +183,22 @@ int main(int argc, char** argv) {
     (tui ? static_cast<void>(std::fprintf(sink_out, "started %s (pid %d)\n", name.c_str(), children.back()->pid()))
          : log->info("started {} (pid {})", name, children.back()->pid()));
   };
+  hfc::launch::ChildProcess* server_child = nullptr;
   try {
+    if (want_server) {
+      server_xml = (std::filesystem::temp_directory_path() /
+                    ("hfc_discovery_server_" + std::to_string(getpid()) + ".xml")).string();
+      std::FILE* f = std::fopen(server_xml.c_str(), "w");
+      if (!f) throw std::runtime_error(server_xml + ": cannot open for writing");
+      server_profile.path = server_xml;
+      const std::string xml = hfc::launch::discovery_server_profile(*server);
+      std::fwrite(xml.data(), 1, xml.size(), f);
+      std::fclose(f);
+      children.push_back(std::make_unique<hfc::launch::ChildProcess>(
+          "discovery-server", std::vector<std::string>{server_exe, "-x", server_xml}, true));
+      server_child = children.back().get();
+      log->info("started discovery-server (pid {}) on {}:{}", server_child->pid(), server->ip, server->port);
+    }
     if (want_monitor) {
       std::vector<std::string> extra{"--out", out};
       if (quiet) extra.push_back("--quiet");
@@ -179,11 +242,22 @@ int main(int argc, char** argv) {
     }
     bool all_done = true;
     for (auto& c : children) {
-      if (!c->poll_exit()) all_done = false;
+      const bool was_running = c->running();
+      if (!c->poll_exit() && c.get() != server_child) all_done = false;
+      if (c.get() == server_child && was_running && !c->running() && !stopping_since)
+        log->warn("the discovery server (pid {}) exited with code {}: matched participants keep talking, but no "
+                  "participant can join until a server with the same id returns", c->pid(), c->exit_code());
       if (!c->running() && c->name() == "plant" && c->exit_code() != 0 && !plant_failed_at) plant_failed_at = Clock::now();
     }
+    // The server runs as long as anything else does (or, alone, until Ctrl-C).
+    if (server_child && server_child->running() && all_done && children.size() > 1 && !stopping_since) {
+      server_child->signal(SIGTERM);
+      stopping_since = Clock::now();
+    }
     // Done when every child has exited and its pipes reached EOF.
-    if (all_done && std::none_of(children.begin(), children.end(), [](auto& c) { return c->output_open(); })) break;
+    if (all_done && !(server_child && server_child->running()) &&
+        std::none_of(children.begin(), children.end(), [](auto& c) { return c->output_open(); }))
+      break;
     // Ctrl-C / SIGTERM: forward to every child, then kill what is left after a grace time.
     if (g_signal && !stopping_since) {
       stopping_since = Clock::now();
@@ -219,6 +293,8 @@ int main(int argc, char** argv) {
   for (auto& c : children) {
     if (c->exit_code() == 0) continue;
     if (g_signal && c->exit_code() == hfc::app::kInterrupted) continue;  // what Ctrl-C asked for
+    // The server stopped by us, or lost while the swarm flew on (logged above): the swarm's codes decide.
+    if (c.get() == server_child && children.size() > 1) continue;
     log->error("{} exited with code {} ({})", c->name(), c->exit_code(), exit_meaning(c->exit_code()));
     if (code == 0 || c->name() == "plant") code = c->exit_code();
   }

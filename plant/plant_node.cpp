@@ -283,7 +283,8 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       wait_and_drain(Clock::now() + milliseconds(5));
     }
     publish_status(msg::PlantPhase::PLANT_RUNNING);
-    log->info("all {} agents ready; {} for {} steps ({})", n, lockstep ? "lockstep" : "real time", total,
+    log->info("all {} agents ready {:.3f} s after the plant's participant was created; {} for {} steps ({})", n,
+              duration<double>(Clock::now() - created).count(), lockstep ? "lockstep" : "real time", total,
               participant.profile());
 
     const duration<double> period(s.t_step / s.dds.rate_factor);
@@ -405,6 +406,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   Options opt;
   std::shared_ptr<spdlog::logger> log;
   int n;
+  Clock::time_point created = Clock::now();  // before the participant: discovery time counts from here
   dds::Participant participant;
   SwarmPlant plant;
   CommandArbiter arbiter;  // guarded by `mutex` (validation runs in the listener)

@@ -12,6 +12,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include "common/discovery_servers.hpp"
 #include "common/dds/register_types.hpp"
 
 namespace hfc::dds {
@@ -94,6 +95,29 @@ void place(fdds::DomainParticipantQos& qos, const std::string& address, const st
   }
 }
 
+/// Makes the participant a discovery-server client of `servers` (ROS_DISCOVERY_SERVER syntax).
+/// Simple discovery's initial peers are dropped: a client learns its peers from the servers only.
+void make_client(fdds::DomainParticipantQos& qos, const std::string& servers) {
+  std::vector<DiscoveryServer> list;
+  try {
+    list = parse_discovery_servers(servers);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("dds.discovery_server / ROS_DISCOVERY_SERVER: ") + e.what());
+  }
+  auto& d = qos.wire_protocol().builtin.discovery_config;
+  for (const DiscoveryServer& s : list) {
+    eprosima::fastrtps::rtps::RemoteServerAttributes remote;
+    remote.ReadguidPrefix(s.guid_prefix.c_str());
+    Locator_t l;
+    IPLocator::setIPv4(l, s.ip);
+    l.port = static_cast<uint32_t>(s.port);
+    remote.metatrafficUnicastLocatorList.push_back(l);
+    d.m_DiscoveryServers.push_back(remote);
+  }
+  d.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  qos.wire_protocol().builtin.initialPeersList.clear();
+}
+
 }  // namespace
 
 void load_profiles(const DdsConfig& cfg) {
@@ -139,6 +163,13 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
     }
   }
   place(qos, env_or("HFC_DDS_ADDRESS", cfg.address), peers);
+  if (const std::string servers = env_or("ROS_DISCOVERY_SERVER", cfg.discovery_server); !servers.empty()) {
+    if (qos.transport().user_transports.empty() ||
+        !std::dynamic_pointer_cast<UDPv4TransportDescriptor>(qos.transport().user_transports.front()))
+      throw std::runtime_error("a discovery server (dds.discovery_server / ROS_DISCOVERY_SERVER) needs transport udp");
+    if (!peers.empty()) throw std::runtime_error("HFC_DDS_PEERS and a discovery server exclude each other");
+    make_client(qos, servers);
+  }
   if (const std::string why = loopback_problem(qos); !why.empty())
     throw std::runtime_error("DDS participant profile '" + profile_ + "' refused after placing it: " + why);
   const uint32_t range = static_cast<uint32_t>(2 * swarm_size + 8);

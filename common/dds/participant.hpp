@@ -43,6 +43,11 @@ class Participant {
     fdds::TypeSupport type(new T());
     const std::string name = type.get_type_name();
     if (types_.count(name)) return;
+    // Announce no TypeObject in discovery: a participant that has not registered the type (Debian's
+    // fast-discovery-server 2.9.1) builds a dynamic type from it and dereferences NULL on our
+    // sequence<struct> members (TypeObjectFactory::get_sequence_identifier).  Type names and the
+    // TypeInformation hashes still match endpoints.
+    type->auto_fill_type_object(false);
     if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK)
       throw std::runtime_error("cannot register DDS type " + name);
     types_.emplace(name, type);

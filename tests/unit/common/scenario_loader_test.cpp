@@ -159,6 +159,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "bad.yaml:simulation.duration: must be > 0, got 0"},
         Malformed{"NegativeGain", replaced(P, "position_loop: {lambda: 2.0", "position_loop: {lambda: -2.0"),
                   "bad.yaml:position_loop.lambda: must be > 0, got -2"},
+        Malformed{"BadDiscoveryServer", replaced(P, "  rate_factor: 1.0 ", "  discovery_server: 10.0.0.1:99999\n  rate_factor: 1.0 "),
+                  "bad.yaml:dds.discovery_server: '10.0.0.1:99999': port '99999' is not in 1..65535"},
         Malformed{"NotAMapping", replaced(P, "introduction: {gamma1: 4.0, gamma2: 2.0}", "introduction: [4, 2]"),
                   "bad.yaml:introduction: must be a mapping"}),
     [](const testing::TestParamInfo<Malformed>& p) { return std::string(p.param.name); });
