@@ -23,6 +23,9 @@ RUN apt-get update \
  && mkdir -p /runs && chown hfc /runs
 COPY --from=build /src/build/bin/hfc_sim /src/build/bin/hfc_plant /src/build/bin/hfc_agent \
                   /src/build/bin/hfc_monitor /src/build/bin/hfc_launch /usr/local/bin/
+# The discovery server alone, from Debian's fastdds-tools in the build stage (the package's python
+# wrapper `fastdds` is not needed: hfc_launch --discovery-server runs the binary).
+COPY --from=build /usr/bin/fast-discovery-server /usr/local/bin/
 COPY config/ /etc/hfc/
 ENV FASTDDS_DEFAULT_PROFILES_FILE=/etc/hfc/dds/hfc_profiles.xml
 USER hfc

@@ -3,6 +3,7 @@
 x-dropout: &dropout
   HFC_CONFIG: /etc/hfc/faults/mixed.yaml
 services:
+  discovery: {environment: *dropout}
   plant: {environment: *dropout}
   agent1: {environment: *dropout}
   agent2: {environment: *dropout}

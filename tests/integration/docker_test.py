@@ -1,6 +1,7 @@
 """Validates docker/ without a Docker engine (none runs on CI): `docker-compose config` accepts the compose
 files, and the services agree with config/paper.yaml (one agent per UAV id, the same domain, transport udp,
-profiles that exist in config/dds/hfc_profiles.xml, addresses that are unique and all listed as peers).
+profiles that exist in config/dds/hfc_profiles.xml, unique addresses, and every service a client of the
+discovery server service, which listens on its own address).
 Run with /usr/bin/python3 (python3-yaml comes with Debian's docker-compose)."""
 import os
 import re
@@ -39,10 +40,10 @@ def main():
                 if e.get("profile_name")}
     cfg = compose_config(COMPOSE)
     services = cfg["services"]
-    expected = {"plant", "monitor"} | {"agent%d" % i for i in ids}
+    expected = {"discovery", "plant", "monitor"} | {"agent%d" % i for i in ids}
     if set(services) != expected:
         fail("services %s, expected %s (one agent per UAV of config/paper.yaml)" % (sorted(services), sorted(expected)))
-    addresses, peers = {}, None
+    addresses, servers = {}, None
     for name, svc in services.items():
         cmd = " ".join(svc["command"])
         env = svc["environment"]
@@ -61,16 +62,22 @@ def main():
         if svc["networks"]["swarm"]["ipv4_address"] != addr:
             fail("%s: HFC_DDS_ADDRESS %s is not its address %s" % (name, addr, svc["networks"]["swarm"]))
         addresses[name] = addr
-        peers = peers or env["HFC_DDS_PEERS"]
-        if env["HFC_DDS_PEERS"] != peers:
-            fail("%s: a different peer list" % name)
+        if "HFC_DDS_PEERS" in env:
+            fail("%s: HFC_DDS_PEERS (simple discovery) set beside the discovery server" % name)
+        servers = servers or env.get("ROS_DISCOVERY_SERVER")
+        if env.get("ROS_DISCOVERY_SERVER") != servers:
+            fail("%s: ROS_DISCOVERY_SERVER %s, others %s" % (name, env.get("ROS_DISCOVERY_SERVER"), servers))
+        if name != "discovery" and "discovery" not in (svc.get("depends_on") or {}):
+            fail("%s does not depend on the discovery service" % name)
         if not any(v["target"] == "/etc/hfc" for v in svc["volumes"] if isinstance(v, dict)) and \
                 not any(str(v).endswith(":/etc/hfc:ro") for v in svc["volumes"]):
             fail("%s: config/ is not mounted at /etc/hfc" % name)
     if len(set(addresses.values())) != len(addresses):
         fail("addresses are not unique: %s" % addresses)
-    if set(peers.split(",")) != set(addresses.values()):
-        fail("HFC_DDS_PEERS %s is not every service's address %s" % (peers, sorted(addresses.values())))
+    if servers != "%s:11811" % addresses["discovery"]:
+        fail("ROS_DISCOVERY_SERVER %s is not the discovery service's address %s:11811" % (servers, addresses["discovery"]))
+    if "--discovery-server --only server" not in " ".join(services["discovery"]["command"]):
+        fail("the discovery service does not run hfc_launch --discovery-server --only server")
     for p in ("hfc_udp", "hfc_lockstep", "hfc_error", "hfc_record", "hfc_status"):
         if p not in profiles:
             fail("profile %s missing from config/dds/hfc_profiles.xml" % p)
@@ -85,11 +92,11 @@ def main():
     stages = re.findall(r"^FROM (\S+)", dockerfile, re.M)
     if stages != ["debian:bookworm-slim", "debian:bookworm-slim"]:
         fail("Dockerfile stages %s, expected two on debian:bookworm-slim" % stages)
-    for needle in ("scripts/setup", "USER hfc", "HEALTHCHECK", "COPY --from=build"):
+    for needle in ("scripts/setup", "USER hfc", "HEALTHCHECK", "COPY --from=build", "fast-discovery-server"):
         if needle not in dockerfile:
             fail("Dockerfile lacks %s" % needle)
-    print("compose: %d services agree with config/paper.yaml (UAVs %s, domain %d, udp, peers %s); dropout override "
-          "valid; Dockerfile two-stage, non-root, healthcheck" % (len(services), ids, domain, peers))
+    print("compose: %d services agree with config/paper.yaml (UAVs %s, domain %d, udp, discovery server %s); dropout "
+          "override valid; Dockerfile two-stage, non-root, healthcheck" % (len(services), ids, domain, servers))
 
 
 if __name__ == "__main__":

@@ -200,5 +200,28 @@ TEST(PaperScenario, MixedFaultsAreSurvived) {
   EXPECT_GT(f.state.at(5).dropped_iid, 0u);
 }
 
+TEST(PaperScenario, DropoutDemoShowsEveryFaultAndRecoversFromEach) {
+  // Given config/dropout_demo.yaml (100 s: converge, then an edge blackout, a command blackout and a
+  // state blackout), Then each fault fires and shows, and the formation error over 90-100 s is back
+  // within twice the lossless bound of the paper scenario.
+  const Outcome o = run("dropout_demo.yaml"), lossless = run("paper.yaml");
+  ASSERT_FALSE(o.diverged);
+  EXPECT_NEAR(o.end_time, 100.0 - 0.001, 1e-9);
+  EXPECT_LT(o.summary.max_roll_deg, 30.0);
+  EXPECT_LT(o.summary.max_pitch_deg, 30.0);
+  const double b = bound(o, "formation_error"), b0 = bound(lossless, "formation_error");
+  EXPECT_LE(b, 2.0 * b0) << "dropout demo " << b << " lossless " << b0;
+  const auto& f = o.faults;
+  EXPECT_EQ(f.edges.at({2, 3}).dropped_blackout, 7000u);  // [58, 65) s
+  EXPECT_GE(f.edges.at({2, 3}).stale_steps, 6400u);       // out of Eq (14) once older than 0.5 s
+  EXPECT_GT(f.edges.at({5, 6}).dropped_burst, 0u);
+  EXPECT_GT(f.edges.at({1, 2}).dropped_iid, 0u);
+  EXPECT_EQ(f.command.at(4).dropped_blackout, 1500u);     // [68, 69.5) s
+  EXPECT_GT(f.command.at(4).held, 0u);
+  EXPECT_GT(f.command.at(4).failsafe, 0u);
+  EXPECT_EQ(f.state.at(1).dropped_blackout, 1500u);       // [74, 75.5) s
+  EXPECT_EQ(f.state.at(1).resyncs, 1u);
+}
+
 }  // namespace
 }  // namespace hfc

@@ -1,12 +1,14 @@
-"""The swarm across "hosts": network namespaces joined by a bridge, UDP only, discovery over unicast peers
-on the veth addresses (run with /usr/bin/python3, as root).
+"""The swarm across "hosts": network namespaces joined by a bridge, UDP only, discovery over a Fast DDS
+discovery server on a veth address (run with /usr/bin/python3, as root).
 
 Each test creates its namespaces, veths and bridge itself, with addresses only on those veths
 (10.77.<n>.0/24, nothing routed), and removes them on exit, even when it fails.  Where namespaces
 cannot be created (not root, no `ip netns`), it prints why and exits 77, which ctest reports as skipped.
 
-  multihost   plant + monitor on one host, agents 1-3 and 4-6 on two more, simple discovery over unicast
-              peers (HFC_DDS_PEERS) on the veth addresses: the 20 s lockstep run equals hfc_sim's to 1e-9.
+  multihost   the discovery server on one host, plant + monitor on another, agents 1-3 and 4-6 on two more:
+              the 20 s lockstep run equals hfc_sim's to 1e-9.  Then a second run kills the server with
+              SIGKILL at t = 5 s: matched participants keep talking (the server only brokers discovery),
+              the run completes, and it is still exact.
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
               error re-converges.  NOT YET PASSING, so not in ctest: under the 30 % loss the agents on
@@ -104,28 +106,51 @@ def namespaces_usable():
 
 
 class Swarm:
-    """The discovery server, plant + monitor, and agents 1-3 / 4-6, each launched in its host."""
+    """plant + monitor, and agents 1-3 / 4-6, each launched in its host; with a discovery server, the
+    server in a fourth host (hfc_launch --discovery-server --only server), else simple discovery over
+    unicast peers on the veth addresses."""
 
     HOSTS = ["plant", "agents_a", "agents_b"]
+    DS_HOSTS = ["ds"] + HOSTS
 
-    def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True):
-        self.hosts, self.procs, self.tmp = hosts, procs, tmp
+    def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True, server=True):
+        self.hosts, self.procs, self.tmp, self.server = hosts, procs, tmp, server
         launch = os.path.join(bin_dir, "hfc_launch")
-        common = ["--config", config, "--transport", "udp", "--domain", str(domain), "--duration", str(duration)]
+        common = ["--config", config, "--transport", "udp", "--domain", str(domain)]
         self.out = os.path.join(tmp, "dds")
+        if server:
+            self.locator = "%s:11811" % hosts.addr["ds"]
+            procs.start("launch-ds", hosts.cmd("ds", {"HFC_DDS_ADDRESS": hosts.addr["ds"]},
+                                               [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
+            wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
         for host, only in (("plant", "plant,monitor"), ("agents_a", "1,2,3"), ("agents_b", "4,5,6")):
-            # Simple discovery over unicast peers: every host's veth address, nothing else.
-            env = {"HFC_DDS_ADDRESS": hosts.addr[host], "HFC_DDS_PEERS": ",".join(hosts.addr[h] for h in self.HOSTS)}
+            env = {"HFC_DDS_ADDRESS": hosts.addr[host]}
+            if server:
+                env["ROS_DISCOVERY_SERVER"] = self.locator
+            else:
+                env["HFC_DDS_PEERS"] = ",".join(hosts.addr[h] for h in self.HOSTS)
             extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == "plant" else []
-            procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--only", only] + extra), tmp)
+            procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--duration", str(duration),
+                                                                                   "--only", only] + extra), tmp)
 
     def log(self, host="plant"):
         return os.path.join(self.tmp, "launch-%s.log" % host)
 
+    def server_pid(self):
+        m = re.search(r"started discovery-server \(pid (\d+)\)", open(self.log("ds")).read())
+        check(m, "the launcher did not report the discovery server's pid:\n" + harness.tail(self.log("ds")))
+        return int(m.group(1))
+
     def wait(self, timeout):
-        codes = self.procs.wait_all(timeout)
+        """Waits for the swarm (not the server), which must succeed; then stops the server's launcher."""
+        codes = self.procs.wait_all_but(["launch-ds"], timeout)
         for name, code in codes.items():
             check(code == 0, "%s exited %s:\n%s" % (name, code, harness.tail(os.path.join(self.tmp, name + ".log"))))
+        if self.server:
+            ds = next(p for p in self.procs.procs if p.hfc_name == "launch-ds")
+            if ds.poll() is None:
+                ds.send_signal(signal.SIGTERM)
+                ds.wait(15)
         return codes
 
 
@@ -140,24 +165,44 @@ def wait_until(pred, what, procs, timeout=300):
 
 
 def multihost(bin_dir, domain):
+    """Two 20 s flights across 4 hosts with a discovery server: both must equal hfc_sim's.  In the
+    second the server is killed (SIGKILL) at t = 5 s: matched participants keep talking."""
     with tempfile.TemporaryDirectory() as tmp:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
-        with Hosts("10.77.1", Swarm.HOSTS) as hosts:
-            with harness.Procs() as procs:
-                t0 = time.time()
-                swarm = Swarm(hosts, procs, bin_dir, tmp, domain, PAPER, 20)
-                swarm.wait(900)
-                worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
-                ready = re.search(r"\[plant *\] \[([0-9:.]+)\] \[info\] all 6 agents ready", open(swarm.log()).read())
-                print("4 hosts (%s): %d rows equal to hfc_sim, max relative difference %.3g (%.0f s wall)" % (
-                    ", ".join("%s %s" % kv for kv in hosts.addr.items()), rows, worst, time.time() - t0))
+        with Hosts("10.77.1", Swarm.DS_HOSTS) as hosts:
+            for kill_at in (None, 5.0):
+                run_dir = os.path.join(tmp, "kill" if kill_at else "plain")
+                os.mkdir(run_dir)
+                with harness.Procs() as procs:
+                    t0 = time.time()
+                    # The kill waits for the monitor's progress lines (t = ...), which --quiet would hide.
+                    swarm = Swarm(hosts, procs, bin_dir, run_dir, domain, PAPER, 20, quiet=not kill_at)
+                    if kill_at:
+                        pid = swarm.server_pid()
+                        wait_until(lambda: harness.sim_time(swarm.log()) >= kill_at, "t = %.0f s" % kill_at, procs)
+                        os.kill(pid, signal.SIGKILL)  # the server our launcher started, by its PID
+                        t_kill = harness.sim_time(swarm.log())
+                        ds = next(p for p in procs.procs if p.hfc_name == "launch-ds")
+                        ds.wait(30)
+                        ds_log = open(swarm.log("ds")).read()
+                        check("discovery-server exited with code 137" in ds_log and ds.returncode == 137,
+                              "the server's launcher did not report the kill (code %s):\n%s" % (ds.returncode, ds_log[-2000:]))
+                    swarm.wait(900)
+                    worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
+                    ready = re.search(r"all 6 agents ready ([0-9.]+) s after", open(swarm.log()).read())
+                    check(ready, "no ready line in the plant's log")
+                    what = ("discovery server SIGKILLed at t = %.2f s, the swarm flew on: " % t_kill) if kill_at else ""
+                    print("%s4 hosts (%s), discovery server %s: all 6 agents ready %s s after the plant started; "
+                          "%d rows equal to hfc_sim, max relative difference %.3g (%.0f s wall)" % (
+                              what, ", ".join("%s %s" % kv for kv in hosts.addr.items()), swarm.locator,
+                              ready.group(1), rows, worst, time.time() - t0))
 
 
 def netfaults(bin_dir, domain):
     duration = 70
-    with tempfile.TemporaryDirectory() as tmp, Hosts("10.77.2", Swarm.HOSTS) as hosts, harness.Procs() as procs:
+    with tempfile.TemporaryDirectory() as tmp, Hosts("10.77.2", Swarm.DS_HOSTS) as hosts, harness.Procs() as procs:
         cfg = os.path.join(tmp, "scenario.yaml")
         with open(cfg, "w") as f:
             f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)

@@ -286,6 +286,10 @@ TEST(ScenarioLoader, ShippedFaultConfigsLoad) {
   EXPECT_DOUBLE_EQ(mixed.faults.edges.at({5, 6}).drop, 0.05);
   EXPECT_DOUBLE_EQ(mixed.faults.edges.at({3, 4}).p_bad_good, 0.2);
   EXPECT_DOUBLE_EQ(mixed.faults.command_timeout, 0.5);
+  const Scenario demo = load_scenario(std::string(HFC_SOURCE_DIR) + "/config/dropout_demo.yaml");
+  EXPECT_DOUBLE_EQ(demo.duration, 100.0);
+  EXPECT_EQ(demo.faults.edges.at({2, 3}).blackouts[0], (std::pair{58.0, 65.0}));
+  EXPECT_EQ(demo.faults.command_links.at(4).blackouts[0], (std::pair{68.0, 69.5}));
 }
 
 INSTANTIATE_TEST_SUITE_P(
