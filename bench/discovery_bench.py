@@ -14,6 +14,7 @@ import argparse
 import math
 import os
 import re
+import socket
 import sys
 import tempfile
 import time
@@ -97,6 +98,22 @@ def alive(pids):
     return left
 
 
+def port_free(port, wait):
+    """Whether UDP 127.0.0.1:port can be bound (no other discovery server there), waiting up to `wait` s."""
+    end = time.time() + wait
+    while True:
+        s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        try:
+            s.bind(("127.0.0.1", port))
+            return True
+        except OSError:
+            if time.time() > end:
+                return False
+            time.sleep(1.0)
+        finally:
+            s.close()
+
+
 def run(bin_dir, cfg, n, server, domain, tmp):
     """One launch; returns {"ready": s, "wall": s} or {"error": text}, and the processes it left (none expected)."""
     name = "%s_n%d_d%d" % ("server" if server else "simple", n, domain)
@@ -106,18 +123,15 @@ def run(bin_dir, cfg, n, server, domain, tmp):
         args.append("--discovery-server")
     log = os.path.join(tmp, name + ".log")
     result = {}
-    pids = []
-    try:
-        with harness.Procs() as procs:
-            launch = procs.start(name, args, tmp)
-            pids.append(launch.pid)
-            try:
-                code = procs.wait_all(READY_TIMEOUT + 120)[name]
-            except harness.Fail as e:
-                code, result["error"] = None, str(e)
-            pids += harness.logged_children(log)
-    finally:
-        pids += harness.logged_children(log)
+    if server and not port_free(11811, 60):
+        return {"error": "UDP 127.0.0.1:11811 is in use by a process this benchmark did not start"}, []
+    with harness.Procs() as procs:  # ends the launcher and every child it logged, by PID, however the run went
+        launch = procs.start(name, args, tmp)
+        try:
+            code = procs.wait_all(READY_TIMEOUT + 120)[name]
+        except harness.Fail as e:
+            code, result["error"] = None, str(e)
+    pids = [launch.pid] + harness.logged_children(log)
     text = open(log).read()
     m, first = READY.search(text), FIRST_CHILD.search(text)
     if m and int(m.group(5)) == n:
@@ -128,21 +142,25 @@ def run(bin_dir, cfg, n, server, domain, tmp):
         result["error"] = "hfc_launch exited with code %s:\n%s" % (code, harness.tail(log, 12))
     if "ready" not in result and "error" not in result:
         result["error"] = "no ready line:\n" + harness.tail(log, 12)
+    # A discovery server that dies (e.g. on a Fast DDS assertion) is worth a line even when the run got through.
+    died = re.findall(r"^.*(?:\[discovery-server\].*(?:Assertion|terminate|Segmentation)|the discovery server \(pid \d+\) "
+                      r"exited with code -?\d+).*$", text, re.M)
+    if died:
+        result["server"] = " / ".join(x.strip() for x in died)
     time.sleep(0.2)  # let the kernel finish reaping before looking
     return result, alive(sorted(set(pids)))
-
-
-def stats(values):
-    if not values:
-        return "-", "-"
-    v = sorted(values)
-    mid = v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
-    return "%.3f" % mid, "%.3f..%.3f" % (v[0], v[-1])
 
 
 def median(values):
     v = sorted(values)
     return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2])
+
+
+def stats(values):
+    """The median and min..max of `values`, formatted; dashes when there are none."""
+    if not values:
+        return "-", "-"
+    return "%.3f" % median(values), "%.3f..%.3f" % (min(values), max(values))
 
 
 def main():
@@ -158,6 +176,7 @@ def main():
     if a.domain + a.repeat * 2 * len(sizes) - 1 > 232:
         sys.exit("--domain %d: %d runs would go past domain 232" % (a.domain, a.repeat * 2 * len(sizes)))
     t_start = time.time()
+    load_before = os.getloadavg()
     results = {(n, s): [] for n in sizes for s in (False, True)}
     leftovers = []
     with tempfile.TemporaryDirectory(prefix="hfc_discovery_bench_") as tmp:
@@ -206,8 +225,14 @@ def main():
             for i, x in enumerate(results[(n, server)]):
                 if "error" in x:
                     print("FAILED round %d, N %d, %s: %s" % (i + 1, n, "server" if server else "simple", x["error"]))
+    for n in sizes:
+        for i, x in enumerate(results[(n, True)]):
+            if "server" in x:
+                print("discovery server died in round %d, N %d%s: %s" % (i + 1, n, " (run ok)" if "error" not in x else "",
+                                                                         x["server"]))
     print("processes left behind: %s" % ("; ".join(leftovers) if leftovers else "none"))
-    print("benchmark took %.0f s" % elapsed)
+    print("benchmark took %.0f s; load average (1 min) %.1f before, %.1f after" % (elapsed, load_before[0],
+                                                                                 os.getloadavg()[0]))
 
 
 if __name__ == "__main__":

@@ -27,7 +27,11 @@ std::string discovery_server_profile(const DiscoveryServer& server) {
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports><transport_id>hfc_ds_udp</transport_id></userTransports>
         <builtin>
-          <discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>
+          <discovery_config>
+            <discoveryProtocol>SERVER</discoveryProtocol>
+            <!-- the server's routine period (450 ms by default): matches sooner, as the clients' -->
+            <clientAnnouncementPeriod><sec>0</sec><nanosec>50000000</nanosec></clientAnnouncementPeriod>
+          </discovery_config>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>)" << server.ip << "</address><port>" << server.port << R"(</port></udpv4></locator>
           </metatrafficUnicastLocatorList>

@@ -109,15 +109,17 @@ int main(int argc, char** argv) {
 
   // The discovery server: where it listens, and every child its client (ROS_DISCOVERY_SERVER).
   std::optional<hfc::DiscoveryServer> server;
-  std::string server_exe, server_xml;
+  std::string server_exe, server_xml, server_list;
   if (with_server) {
+    const char* inherited = std::getenv("ROS_DISCOVERY_SERVER");
+    const std::string inherited_list = inherited ? inherited : "";
     if (scenario->dds.transport != "udp") {
       log->error("--discovery-server needs transport udp (dds.transport or --transport udp)");
       return hfc::app::kBadConfig;
     }
-    const char* env_list = std::getenv("ROS_DISCOVERY_SERVER");
     const char* env_address = std::getenv("HFC_DDS_ADDRESS");
-    std::string list = env_list && *env_list ? env_list : scenario->dds.discovery_server;
+    std::string list = !inherited_list.empty() ? inherited_list : scenario->dds.discovery_server;
+    unsetenv("ROS_DISCOVERY_SERVER");  // set again, for the clients only, once the server runs
     if (list.empty()) list = (env_address && *env_address ? std::string(env_address) : scenario->dds.address) + ":11811";
     try {
       const auto servers = hfc::parse_discovery_servers(list);
@@ -127,7 +129,7 @@ int main(int argc, char** argv) {
       log->error("--discovery-server: ROS_DISCOVERY_SERVER / dds.discovery_server {}", e.what());
       return hfc::app::kBadConfig;
     }
-    setenv("ROS_DISCOVERY_SERVER", list.c_str(), 1);
+    server_list = list;
     server_exe = hfc::launch::find_discovery_server_binary();
     if (want_server && server_exe.empty()) {
       log->error("--discovery-server: fast-discovery-server is not on PATH (Debian package fastdds-tools)");
@@ -199,6 +201,10 @@ int main(int argc, char** argv) {
       server_child = children.back().get();
       log->info("started discovery-server (pid {}) on {}:{}", server_child->pid(), server->ip, server->port);
     }
+    // Only the clients get the server list: a server that inherits ROS_DISCOVERY_SERVER lists itself as
+    // its own remote server, and Fast DDS 2.9.1 then can abort at start-up (DiscoveryDataBase.cpp:1630,
+    // server_acked_by_my_servers: this_server != participants_.end()).
+    if (server) setenv("ROS_DISCOVERY_SERVER", server_list.c_str(), 1);
     if (want_monitor) {
       std::vector<std::string> extra{"--out", out};
       if (quiet) extra.push_back("--quiet");

@@ -115,6 +115,9 @@ void make_client(fdds::DomainParticipantQos& qos, const std::string& servers) {
     d.m_DiscoveryServers.push_back(remote);
   }
   d.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  // The client pings its servers every 450 ms by default, which alone made a 6-agent swarm 3x slower
+  // to get ready than with simple discovery (bench/discovery_bench.py).
+  d.discoveryServer_client_syncperiod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   qos.wire_protocol().builtin.initialPeersList.clear();
 }
 
@@ -128,9 +131,17 @@ void load_profiles(const DdsConfig& cfg) {
   static std::once_flag once;
   std::string error;
   std::call_once(once, [&] {
-    if (const char* env = std::getenv("FASTDDS_DEFAULT_PROFILES_FILE"); env && *env) return;
-    if (factory()->load_XML_profiles_file(cfg.profiles_file) != ReturnCode_t::RETCODE_OK)
-      error = cfg.profiles_file + ": Fast DDS cannot load this XML profiles file";
+    // An environment override names another profiles file: FASTDDS_DEFAULT_PROFILES_FILE (the name since
+    // Fast DDS 2.10, which compose uses) or FASTRTPS_DEFAULT_PROFILES_FILE (2.9's own).  Fast DDS 2.9
+    // reads neither before get_participant_qos_from_profile, so hfc loads the file itself.
+    std::string file = cfg.profiles_file, source = "dds.profiles";
+    for (const char* name : {"FASTRTPS_DEFAULT_PROFILES_FILE", "FASTDDS_DEFAULT_PROFILES_FILE"})
+      if (const char* env = std::getenv(name); env && *env) {
+        file = env;
+        source = name;
+      }
+    if (factory()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
+      error = file + " (" + source + "): Fast DDS cannot load this XML profiles file";
   });
   if (!error.empty()) throw std::runtime_error(error);
 }

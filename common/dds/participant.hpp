@@ -22,8 +22,8 @@ namespace hfc::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
-/// Loads the scenario's profiles file once per process, unless FASTDDS_DEFAULT_PROFILES_FILE is set
-/// (Fast DDS has then loaded that file itself, and it must define the hfc_* profile names).
+/// Loads the scenario's profiles file once per process; FASTDDS_DEFAULT_PROFILES_FILE (or Fast DDS 2.9's
+/// FASTRTPS_DEFAULT_PROFILES_FILE) names another, which must define the hfc_* profile names.
 void load_profiles(const DdsConfig& cfg);
 
 /// Participant profile for the configured transport: "hfc_shm" or "hfc_udp".

@@ -28,6 +28,7 @@ import harness
 from harness import check, Fail
 
 PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+PROFILES = os.path.join(harness.SOURCE, "config", "dds", "hfc_profiles.xml")
 SKIP = 77
 
 
@@ -124,7 +125,8 @@ class Swarm:
                                                [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
             wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
         for host, only in (("plant", "plant,monitor"), ("agents_a", "1,2,3"), ("agents_b", "4,5,6")):
-            env = {"HFC_DDS_ADDRESS": hosts.addr[host]}
+            # As in docker compose: the profiles named by the environment.
+            env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES}
             if server:
                 env["ROS_DISCOVERY_SERVER"] = self.locator
             else:
