@@ -70,8 +70,9 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   }
 
   ~Impl() override {
-    // Entities go with the participant; stop callbacks into this object first.
+    // Stop callbacks into this object, and let one in progress finish, before its members go.
     for (fdds::DataReader* r : all_readers()) r->set_listener(nullptr);
+    participant.close();
   }
 
   std::vector<fdds::DataReader*> all_readers() {

@@ -15,6 +15,7 @@
 
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/participant.hpp"
+#include "common/dds/take.hpp"
 #include "common/dds/topic_names.hpp"
 #include "common/motor_mixer.hpp"
 #include "common/scenario_loader.hpp"
@@ -53,8 +54,11 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   }
 
   ~Impl() override {
+    // Stop callbacks into this object, and let one in progress finish, before its members (`pending`,
+    // the mutex) go: under a backlog a callback was still filing samples during destruction (SIGSEGV).
     for (fdds::DataReader* r : {telemetry_reader, diag_reader, plant_status_reader, agent_status_reader})
       r->set_listener(nullptr);
+    participant.close();
   }
 
   Pending& pending_for(std::int64_t k) {
@@ -89,19 +93,14 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   /// Takes every available sample of one reader.  Must not be called with `mutex` held.
   Taken take(fdds::DataReader* reader) {
     Taken t;
-    fdds::SampleInfo info;
     if (reader == telemetry_reader) {
-      for (msg::PlantTelemetry m; telemetry_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) t.telemetry.push_back(std::move(m));
+      dds::take_all(telemetry_reader, t.telemetry);
     } else if (reader == diag_reader) {
-      for (msg::AgentDiagnostics m; diag_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) t.diag.push_back(m);
+      dds::take_all(diag_reader, t.diag);
     } else if (reader == plant_status_reader) {
-      for (msg::PlantStatus m; plant_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) t.status.push_back(m);
+      dds::take_all(plant_status_reader, t.status);
     } else {
-      for (msg::AgentStatus m; agent_status_reader->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) t.agents.push_back(m);
+      dds::take_all(agent_status_reader, t.agents);
     }
     return t;
   }

@@ -60,8 +60,10 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   }
 
   ~Impl() override {
+    // Stop callbacks into this object, and let one in progress finish, before its members go.
     command_reader->set_listener(nullptr);
     agent_status_reader->set_listener(nullptr);
+    participant.close();
   }
 
   // Listener (DDS threads).  Commands are taken here, and the main thread is woken only when the

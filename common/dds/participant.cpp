@@ -197,10 +197,16 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create the DDS publisher/subscriber");
 }
 
-Participant::~Participant() {
+Participant::~Participant() { close(); }
+
+void Participant::close() {
   if (!participant_) return;
   participant_->delete_contained_entities();
   factory()->delete_participant(participant_);
+  participant_ = nullptr;
+  publisher_ = nullptr;
+  subscriber_ = nullptr;
+  topics_.clear();
 }
 
 fdds::Topic* Participant::topic(const std::string& name, const std::string& type) {

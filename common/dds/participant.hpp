@@ -34,6 +34,10 @@ class Participant {
   /// swarm_size sizes the UDP maxInitialPeersRange (2N + 8); name is the participant name.
   Participant(const DdsConfig& cfg, int swarm_size, const std::string& name);
   ~Participant();
+  /// Deletes every entity, then the participant.  A listener callback in progress finishes first (Fast
+  /// DDS runs it holding its reader's mutex, which deleting the reader takes), so call this before the
+  /// listener's own members go.  Idempotent; the destructor calls it.
+  void close();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
