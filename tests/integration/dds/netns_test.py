@@ -14,6 +14,7 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               error re-converges.  NOT YET PASSING, so not in ctest: under the 30 % loss the agents on
               that host stop receiving states for more than 2 x step_timeout and exit 4 (see issue 4).
 """
+import contextlib
 import json
 import os
 import re
@@ -204,7 +205,11 @@ def multihost(bin_dir, domain):
 
 def netfaults(bin_dir, domain):
     duration = 70
-    with tempfile.TemporaryDirectory() as tmp, Hosts("10.77.2", Swarm.DS_HOSTS) as hosts, harness.Procs() as procs:
+    # HFC_KEEP_LOGS=1 keeps the processes' logs (printed path) for a post-mortem.
+    scratch = contextlib.nullcontext(tempfile.mkdtemp(prefix="hfc_netfaults_")) if os.environ.get("HFC_KEEP_LOGS") \
+        else tempfile.TemporaryDirectory()
+    with scratch as tmp, Hosts("10.77.2", Swarm.DS_HOSTS) as hosts, harness.Procs() as procs:
+        print("logs in " + tmp)
         cfg = os.path.join(tmp, "scenario.yaml")
         with open(cfg, "w") as f:
             f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)
