@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -391,14 +392,15 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     std::vector<char> delivered(neighbours.size());
     bool first = true;
     while (!stop) {
-      // A restarted agent may wait up to the ready timeout for its first state.  Later, twice the step
-      // timeout: the plant itself may wait one step timeout for a dead agent's command.
-      const auto state_deadline =
-          Clock::now() + duration<double>(first ? s.dds.ready_timeout : 2.0 * s.dds.step_timeout);
+      // A restarted agent may wait up to the ready timeout for its first state, and so may a running
+      // one: a cut link or a partition can outlast the plant's step timeout, after which the plant flies
+      // on without this UAV and takes it back when its commands resume (the agent restarts from the
+      // newest state).  Never less than twice the step timeout, which the plant may spend on a dead agent.
+      const double state_wait = std::max(s.dds.ready_timeout, 2.0 * s.dds.step_timeout);
+      const auto state_deadline = Clock::now() + duration<double>(state_wait);
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
         if (Clock::now() > state_deadline) {
-          log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(),
-                     first ? s.dds.ready_timeout : 2.0 * s.dds.step_timeout);
+          log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(), state_wait);
           publish_status(msg::AgentPhase::AGENT_FAILED);
           return 4;
         }

@@ -250,7 +250,12 @@ def netfaults(bin_dir, domain):
 
 CASES = {"multihost": multihost, "netfaults": netfaults}
 
+def on_sigterm(signum, frame):
+    raise SystemExit(128 + signum)  # unwinds the with-blocks: processes reaped, namespaces removed
+
+
 if __name__ == "__main__":
+    signal.signal(signal.SIGTERM, on_sigterm)  # ctest and timeout(1) stop a test with SIGTERM
     why = namespaces_usable()
     if why:
         print("SKIP: network namespaces cannot be created here (%s)" % why)
