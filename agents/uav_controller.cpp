@@ -27,7 +27,7 @@ UavController::UavController(const Params& params, const UavState& initial, std:
       start_step_(start_step),
       next_step_(start_step),
       next_reference_(reference_.at(time(start_step))),
-      virtual_agent_(params.virtual_agent, params.pinning, initial.position(), Vec3::Zero()),
+      virtual_agent_(params.virtual_agent, params.pinning, initial.position(), initial.velocity()),
       observer_(params.observer, params.t_step, initial.x, initial.v),
       position_(params.position),
       attitude_(params.attitude),

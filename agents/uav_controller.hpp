@@ -103,8 +103,11 @@ class UavController {
   };
 
   /// initial: the measured state at start_step (paper: k = 0 with everything but the position zero).
-  /// The virtual agent starts at rest at the measured position (Section 4), also on a restart mid-flight:
-  /// a plan that inherited a falling UAV's velocity would need |v|/u_max (Eq 18) seconds to stop.
+  /// The virtual agent starts at the measured position with the measured velocity (Section 4: at rest at
+  /// k = 0).  On a restart mid-flight, starting it at rest instead made the position loop brake the UAV
+  /// towards a stopped plan, and some restarts never recovered: UAV 3 restarted at t = 5.17 s or 20.03 s
+  /// oscillated with growing amplitude and diverged (README, "Real network faults").  A UAV that is
+  /// falling when its controller restarts is not recoverable either way (the hover failsafe).
   UavController(const Params& params, const UavState& initial, std::int64_t start_step = 0);
 
   const Params& params() const { return p_; }

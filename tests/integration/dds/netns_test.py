@@ -204,7 +204,7 @@ def multihost(bin_dir, domain):
 
 
 def netfaults(bin_dir, domain):
-    duration = 70
+    duration = 100  # the formation settles at about 55 s (README, Results): the last 20 s come after it
     # HFC_KEEP_LOGS=1 keeps the processes' logs (printed path) for a post-mortem.
     scratch = contextlib.nullcontext(tempfile.mkdtemp(prefix="hfc_netfaults_")) if os.environ.get("HFC_KEEP_LOGS") \
         else tempfile.TemporaryDirectory()
