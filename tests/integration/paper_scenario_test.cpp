@@ -200,6 +200,25 @@ TEST(PaperScenario, MixedFaultsAreSurvived) {
   EXPECT_GT(f.state.at(5).dropped_iid, 0u);
 }
 
+TEST(PaperScenario, ControllerRestartsMidFlightReConverge) {
+  // Given UAV 3's controller restarted mid-flight (a 33-step state blackout, resync_after 20 ms), at
+  // t = 5.17 s and at 20.03 s, Then it re-converges.  With the virtual agent restarted at rest instead
+  // of at the measured velocity, both diverged (at 45 s and 54 s): netns_test.py netfaults found it.
+  for (const double t0 : {5.14, 20.0}) {
+    static double start;
+    start = t0;
+    ScenarioOverrides o;
+    o.duration = 80.0;
+    const Outcome r = run("paper.yaml", o, [](Scenario& s) {
+      s.faults.resync_after = 0.02;
+      s.faults.state_links[3].blackouts = {{start, start + 0.033}};
+    });
+    ASSERT_FALSE(r.diverged) << "restart at " << t0 + 0.033 << " s";
+    EXPECT_EQ(r.faults.state.at(3).resyncs, 1u) << t0;
+    EXPECT_LT(bound(r, "formation_error"), 2e-4) << "restart at " << t0 + 0.033 << " s";
+  }
+}
+
 TEST(PaperScenario, DropoutDemoShowsEveryFaultAndRecoversFromEach) {
   // Given config/dropout_demo.yaml (100 s: converge, then an edge blackout, a command blackout and a
   // state blackout), Then each fault fires and shows, and the formation error over 90-100 s is back
