@@ -31,7 +31,8 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(hostile 115 300 hostile)
   # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
   set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
-  # netfaults (loss and a link cut across hosts) is not registered yet: see netns_test.py.
+  # netfaults (random loss and a link cut across hosts) passes, but is not registered until it has a
+  # longer record: see netns_test.py and the README.
   foreach(netns_case multihost:116)
     string(REPLACE ":" ";" parts ${netns_case})
     list(GET parts 0 case)

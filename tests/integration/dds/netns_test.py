@@ -11,8 +11,8 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               the run completes, and it is still exact.
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
-              error re-converges.  NOT YET PASSING, so not in ctest: under the 30 % loss the agents on
-              that host stop receiving states for more than 2 x step_timeout and exit 4 (see issue 4).
+              error re-converges (100 s).  Passing since the restart fix, but not yet in ctest: two
+              passes are too few for a random-loss test that would block every submission (README).
 """
 import contextlib
 import json
