@@ -109,7 +109,7 @@ int main(int argc, char** argv) {
 
   // The discovery server: where it listens, and every child its client (ROS_DISCOVERY_SERVER).
   std::optional<hfc::DiscoveryServer> server;
-  std::string server_exe, server_xml, server_list;
+  std::string server_exe, server_list;
   if (with_server) {
     const char* inherited = std::getenv("ROS_DISCOVERY_SERVER");
     const std::string inherited_list = inherited ? inherited : "";
@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
   hfc::launch::ChildProcess* server_child = nullptr;
   try {
     if (want_server) {
-      server_xml = (std::filesystem::temp_directory_path() /
+      const std::string server_xml = (std::filesystem::temp_directory_path() /
                     ("hfc_discovery_server_" + std::to_string(getpid()) + ".xml")).string();
       std::FILE* f = std::fopen(server_xml.c_str(), "w");
       if (!f) throw std::runtime_error(server_xml + ": cannot open for writing");
