@@ -134,8 +134,11 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     return true;  // what is missing belongs to agents the plant no longer waits for
   }
 
-  /// Waits for a wake-up (at most 2 ms), drains, and moves out the complete steps in order.
-  std::vector<Pending> wait_for_steps() {
+  /// Waits for a wake-up (at most 2 ms), drains, and moves out the complete steps in order.  With
+  /// `skip_gap`, steps that will never come are given up: the oldest missing ones when a later step is
+  /// complete.  That happens to a monitor paused (SIGSTOP, Ctrl-Z) past the participant lease: the
+  /// writers drop it, match it again when it resumes, and being VOLATILE do not resend what it missed.
+  std::vector<Pending> wait_for_steps(bool skip_gap = false) {
     {
       std::unique_lock<std::mutex> lock(mutex);
       cv.wait_for(lock, std::chrono::milliseconds(2), [this] { return woken; });
@@ -147,10 +150,22 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     std::lock_guard<std::mutex> lock(mutex);
     for (Taken& t : taken) merge(t);
     std::vector<Pending> ready;
-    for (auto it = pending.find(next_record); it != pending.end() && complete(next_record); it = pending.find(next_record)) {
-      ready.push_back(std::move(it->second));
-      pending.erase(it);
-      ++next_record;
+    while (true) {
+      auto it = pending.find(next_record);
+      if (it != pending.end() && complete(next_record)) {
+        ready.push_back(std::move(it->second));
+        pending.erase(it);
+        ++next_record;
+        continue;
+      }
+      if (!skip_gap) break;
+      auto later = pending.upper_bound(next_record);
+      while (later != pending.end() && !complete(later->first)) ++later;
+      if (later == pending.end()) break;
+      gaps.emplace_back(next_record, later->first);
+      pending.erase(pending.begin(), later);
+      next_record = later->first;
+      skip_gap = false;  // one gap per call: the caller logs it
     }
     plant_seen = plant;
     agents_seen = agent_status;
@@ -273,6 +288,20 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     return rep;
   }
 
+  bool plant_ended() const {
+    return plant_seen &&
+           (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED || plant_seen->phase() == msg::PlantPhase::PLANT_DONE);
+  }
+
+  /// [[t0, t1], ...] [s]: the steps in [t0, t1) never reached the monitor.
+  std::string gaps_json() const {
+    std::string j = "[";
+    for (const auto& [from, to] : gaps)
+      j += (j.size() > 1 ? ", [" : "[") + std::to_string(static_cast<double>(from) * s.t_step) + ", " +
+           std::to_string(static_cast<double>(to) * s.t_step) + "]";
+    return j + "]";
+  }
+
   int run(const std::atomic<bool>& stop) {
     using namespace std::chrono;
     const std::int64_t total = s.total_steps();
@@ -300,16 +329,38 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     auto progress_at = Clock::now();
     std::int64_t progress_step = -1;
     std::int64_t recorded = 0;
+    std::int64_t next_step = 0;  // after the last recorded step
+    auto last_turn = Clock::now();
     while (true) {
-      for (Pending& p : wait_for_steps()) {
+      // A turn takes at most a few ms: time this process did not run (stopped, or starved) is not time
+      // spent waiting for a step.
+      if (const auto turn = Clock::now(); turn - last_turn > seconds(1)) {
+        log->warn("this monitor did not run for {:.1f} s", duration<double>(turn - last_turn).count());
+        progress_at += turn - last_turn;
+      }
+      last_turn = Clock::now();
+      // Missing steps are given up, if a later step is complete, after a step timeout without progress
+      // or once the plant has ended.
+      const bool stuck = first && (plant_ended() || duration<double>(last_turn - progress_at).count() > s.dds.step_timeout);
+      const size_t gaps_before = gaps.size();
+      for (Pending& p : wait_for_steps(stuck)) {
         if (!first) first = Clock::now();
+        const std::int64_t k = p.telemetry->step();
         assemble(p);
         held = p.telemetry->held_commands();
         misses = p.telemetry->deadline_misses();
-        last_t = static_cast<double>(recorded) * s.t_step;
-        last = recorder.record(recorded, last_t, records);
-        if (recorded % trend_every == 0) trend.push_back(last.formation_error);
+        last_t = static_cast<double>(k) * s.t_step;
+        last = recorder.record(k, last_t, records);
+        if (k % trend_every == 0) trend.push_back(last.formation_error);
         ++recorded;
+        next_step = k + 1;
+      }
+      if (gaps.size() > gaps_before) {
+        const auto& [from, to] = gaps.back();
+        log->warn("steps {} to {} (t = {:.3f} to {:.3f} s) never arrived, recording again from t = {:.3f} s: was "
+                  "this monitor paused longer than the participant lease? (summary.json: missing_steps, dds.gaps)",
+                  from, to - 1, static_cast<double>(from) * s.t_step, static_cast<double>(to) * s.t_step,
+                  static_cast<double>(to) * s.t_step);
       }
       const auto now = Clock::now();
       if (view && now - last_print > duration<double>(redraw)) {
@@ -326,7 +377,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         progress_step = recorded;
         progress_at = Clock::now();
       }
-      if (recorded >= total) break;
+      if (next_step >= total) break;
       // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 3 x step_timeout
       // (the plant may wait one step timeout for a dead agent, and its neighbours half of one).
       const double idle = duration<double>(Clock::now() - progress_at).count();
@@ -344,8 +395,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         break;
       }
       // The plant's last status can overtake the last step's samples (other topics): allow a grace time.
-      const bool ended = plant_seen && (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED ||
-                                   plant_seen->phase() == msg::PlantPhase::PLANT_DONE);
+      const bool ended = plant_ended();
       if (ended && !ended_at) ended_at = Clock::now();
       // ... counted from the later of the end and the last recorded step, so a lagging tail still lands.
       if (ended && Clock::now() - std::max(*ended_at, progress_at) > seconds(2)) {
@@ -354,8 +404,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
           failure = "plant failed: " + std::string(plant_seen->message());
         } else {
           code = 1;
-          failure = "plant finished but only " + std::to_string(recorded) + " of " + std::to_string(total) +
-                    " steps were complete";
+          failure = "plant finished but only " + std::to_string(next_step) + " of " + std::to_string(total) +
+                    " steps arrived";
         }
         break;
       }
@@ -380,13 +430,16 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
     recorder.finish(wall, code == 3, failure,
                     {{"dds", "{\"transport\": \"" + s.dds.transport + "\", \"domain\": " + std::to_string(s.dds.domain) +
                                  ", \"held_commands\": " + std::to_string(held) +
-                                 ", \"deadline_misses\": " + std::to_string(misses) + "}"},
+                                 ", \"deadline_misses\": " + std::to_string(misses) +
+                                 ", \"gaps\": " + gaps_json() + "}"},
                      {"faults", fault_report().to_json()}});
     const auto& norms = recorder.last_norms();
-    std::printf("%s %s over DDS (%s): %lld steps in %.2f s (%.0f steps/s); final formation error %.3e m; wrote %s\n",
+    const std::int64_t missing = recorder.summary().result().missing_steps;
+    std::printf("%s %s over DDS (%s): %lld steps in %.2f s (%.0f steps/s)%s; final formation error %.3e m; wrote %s\n",
                 s.name.c_str(), variant_name(s.variant), s.dds.transport.c_str(), static_cast<long long>(recorded),
-                wall, wall > 0 ? static_cast<double>(recorded) / wall : 0.0, norms.formation_error,
-                opt.out_dir.c_str());
+                wall, wall > 0 ? static_cast<double>(recorded) / wall : 0.0,
+                missing ? (", " + std::to_string(missing) + " missing in " + std::to_string(gaps.size()) + " gaps").c_str() : "",
+                norms.formation_error, opt.out_dir.c_str());
     if (code != 0) log->error("{}", failure);
     return code;
   }
@@ -405,6 +458,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   bool woken = false;
   std::map<std::int64_t, Pending> pending;
   std::int64_t next_record = 0;
+  std::vector<std::pair<std::int64_t, std::int64_t>> gaps;  // [from, to) steps given up (main thread)
   std::optional<msg::PlantStatus> plant;
   std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
   fdds::DataReader* agent_status_reader = nullptr;

@@ -115,6 +115,7 @@ void RunRecorder::finish(double wall_time_s, bool diverged, const std::string& d
   js << "  \"duration\": " << json_number(meta_.duration) << ",\n";
   js << "  \"bound_window_s\": " << json_number(summary_.params().bound_window) << ",\n";
   js << "  \"steps\": " << r.steps << ",\n";
+  js << "  \"missing_steps\": " << r.missing_steps << ",\n";
   js << "  \"diverged\": " << (diverged ? "true" : "false") << ",\n";
   js << "  \"divergence\": " << (diverged ? json_string(divergence) : std::string("null")) << ",\n";
   js << "  \"wall_time_s\": " << json_number(wall_time_s) << ",\n";

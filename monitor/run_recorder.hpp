@@ -34,7 +34,7 @@ class RunRecorder {
   RunRecorder(const std::filesystem::path& dir, const RunMetadata& meta, const RunSummary::Params& summary,
               std::int64_t record_every_steps);
 
-  /// Step k (consecutive from 0) at time t [s].  Returns its stacked norms.
+  /// Step k (increasing from 0; see RunSummary::add for gaps) at time t [s].  Returns its stacked norms.
   const StackedNorms& record(std::int64_t k, double t, std::span<const UavRecord> uavs);
 
   /// Writes summary.json.  `extra` holds (key, raw JSON value) pairs appended at the top level.

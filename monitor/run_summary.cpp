@@ -34,7 +34,7 @@ void RunSummary::add(std::int64_t k, std::span<const UavRecord> uavs, const Stac
     r_.motor_force_min = std::min(r_.motor_force_min, u.motor_forces.minCoeff());
     r_.motor_force_max = std::max(r_.motor_force_max, u.motor_forces.maxCoeff());
     r_.status_steps[static_cast<size_t>(u.status)] += 1;
-    if (!first_) {
+    if (!first_ && k == last_step_ + 1) {
       const double d_thrust = std::abs(u.thrust - prev_thrust_[i]);
       const double d_tau = (u.tau - prev_tau_[i]).cwiseAbs().sum();
       if (k <= early_end_) {  // pair (k-1, k) lies in [0, early_window]
@@ -51,7 +51,8 @@ void RunSummary::add(std::int64_t k, std::span<const UavRecord> uavs, const Stac
   }
   first_ = false;
   last_step_ = k;
-  r_.steps = k + 1;
+  r_.steps += 1;
+  r_.missing_steps = k + 1 - r_.steps;
 }
 
 RunSummary::Result RunSummary::result() const {

@@ -26,7 +26,8 @@ class RunSummary {
   };
 
   struct Result {
-    std::int64_t steps = 0;
+    std::int64_t steps = 0;           ///< steps added
+    std::int64_t missing_steps = 0;   ///< steps skipped between 0 and the last one added (monitor gaps)
     double max_roll_deg = 0.0;
     double max_pitch_deg = 0.0;
     std::array<double, StackedNorms::kCount> bounds{};  ///< keyed by StackedNorms::kNames
@@ -43,7 +44,8 @@ class RunSummary {
 
   RunSummary(const Params& params, int n_uavs);
 
-  /// Step k's records (k = 0, 1, ... consecutively) and their stacked norms.
+  /// Step k's records and their stacked norms, k increasing from 0.  A step skipped (the DDS monitor
+  /// missed it) counts as missing, and no total variation is taken across the gap.
   void add(std::int64_t k, std::span<const UavRecord> uavs, const StackedNorms& norms);
 
   Result result() const;

@@ -158,6 +158,11 @@ def read_csv(path):
     return rows[0], [[float(x) for x in r] for r in rows[1:]]
 
 
+def row_difference(x, y):
+    """The largest relative difference (absolute below 1) between two rows of timeseries.csv."""
+    return max(abs(u - v) / max(1.0, abs(u)) for u, v in zip(x, y))
+
+
 def compare_runs(a_dir, b_dir, tol=1e-9):
     """Every column of timeseries.csv within tol (relative, absolute below 1), and the summary's figures."""
     ha, ra = read_csv(os.path.join(a_dir, "timeseries.csv"))

@@ -9,6 +9,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
   realtime           --realtime paces to wall time and reports deadline misses
   kill_restart       agent 3 killed (SIGKILL) at t = 20 s and started again at 25 s rejoins; the swarm re-converges
+  monitor_pause      the monitor stopped (SIGSTOP) for twice the participant lease: it gives up the steps it
+                     missed, says so in summary.json, and records the rest exactly
   hostile            hostile samples (NaN, unknown UAV, past/future step, over-limit force, impostor) are rejected
   manual_agent       --only plant,monitor plus agents started by hand, as a user would
   tui                the full-screen console under tmux (80x24, then 120x40): the real screen content
@@ -356,9 +358,58 @@ def line_view(bin_dir, domain):
         print("%d plain lines, e.g. %s" % (len(lines), lines[-1]))
 
 
+def monitor_pause(bin_dir, domain):
+    """The monitor SIGSTOPped for 8 s (twice the 4 s participant lease) from t = 5 s, then resumed.  The
+    writers drop it and match it again; it gives up the steps it missed (they are not resent: VOLATILE),
+    names them in summary.json (missing_steps, dds.gaps), exits 0, and every row it recorded equals
+    hfc_sim's.  Before, it waited for the missed steps until "no new step for 30 s" (exit 4)."""
+    duration = 30
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
+                              "--out", os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        out = os.path.join(tmp, "dds")
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--only", "plant,agents", "--duration", str(duration)])
+        mon = procs.start("monitor", [os.path.join(bin_dir, "hfc_monitor"), "--config", PAPER, "--domain", str(domain),
+                                      "--duration", str(duration), "--out", out], tmp)
+        monitor_time = lambda: max([float(t) for t in re.findall(r"(?m)^t +([0-9.]+) /", open(mon.hfc_log).read())]
+                                   or [-1.0])
+        end = time.time() + 300
+        while monitor_time() < 5.0:
+            check(all(p.poll() is None for p in procs.procs), "a process exited early:\n" + harness.tail(mon.hfc_log))
+            check(time.time() < end, "the monitor never reached t = 5 s:\n" + harness.tail(mon.hfc_log))
+            time.sleep(0.05)
+        mon.send_signal(signal.SIGSTOP)
+        stopped_at = monitor_time()
+        time.sleep(8.0)
+        mon.send_signal(signal.SIGCONT)
+        codes = procs.wait_all(600)
+        check(codes == {"launch": 0, "monitor": 0}, "exit codes %s:\n%s" % (codes, harness.tail(mon.hfc_log)))
+        s = json.load(open(os.path.join(out, "summary.json")))
+        gaps = s["dds"]["gaps"]
+        check(s["missing_steps"] > 0 and gaps, "no gap recorded: missing_steps %s, gaps %s" % (s["missing_steps"], gaps))
+        check(s["steps"] + s["missing_steps"] == duration * 1000, "steps %s + missing %s" % (s["steps"], s["missing_steps"]))
+        gap_steps = sum(round((t1 - t0) * 1000) for t0, t1 in gaps)
+        check(gap_steps == s["missing_steps"], "gaps %s do not add up to %s missing steps" % (gaps, s["missing_steps"]))
+        check(gaps[0][0] >= stopped_at - 1.0, "gap %s starts before the stop at t = %.2f s" % (gaps[0], stopped_at))
+        log = open(mon.hfc_log).read()
+        check("never arrived" in log, "the monitor did not say which steps it missed:\n" + log[-2000:])
+        # Every recorded row equals hfc_sim's row at the same time.
+        header, sim_rows = harness.read_csv(os.path.join(tmp, "sim", "timeseries.csv"))
+        _, dds_rows = harness.read_csv(os.path.join(out, "timeseries.csv"))
+        by_t = {round(r[0] * 1000): r for r in sim_rows}
+        in_gap = [r for r in sim_rows if any(t0 <= r[0] < t1 for t0, t1 in gaps)]
+        check(len(dds_rows) == len(sim_rows) - len(in_gap), "%d rows, expected %d - %d in the gaps" % (
+            len(dds_rows), len(sim_rows), len(in_gap)))
+        worst = max(harness.row_difference(by_t[round(r[0] * 1000)], r) for r in dds_rows)
+        check(worst <= 1e-9, "recorded rows differ from hfc_sim's by %.3g" % worst)
+        print("monitor stopped at t = %.2f s for 8 s: gaps %s (%d steps) given up and named; %d rows recorded, equal "
+              "to hfc_sim's (max relative difference %.3g)" % (stopped_at, gaps, s["missing_steps"], len(dds_rows), worst))
+
+
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
-         "kill_restart": kill_restart, "hostile": hostile}
+         "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause}
 
 if __name__ == "__main__":
     harness.private_shm()

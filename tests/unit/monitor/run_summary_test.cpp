@@ -68,6 +68,23 @@ TEST(RunSummary, TotalVariationSumsAbsoluteStepChanges) {
   EXPECT_DOUBLE_EQ(res.motor_force_max, 4.0);
 }
 
+TEST(RunSummary, AGapIsCountedAsMissingAndNoVariationIsTakenAcrossIt) {
+  // Thrust alternates 10, 11 as above; steps 100..149 never arrive (a paused DDS monitor).  Pairs
+  // (k-1, k) for k = 1..400 lose the 51 that touch the gap: 99->100 .. 149->150 do not exist.
+  RunSummary s({0.01, 1000, 2.0, 4.0}, 1);
+  std::vector<UavRecord> r(1);
+  for (std::int64_t k = 0; k < 1000; ++k) {
+    if (k >= 100 && k < 150) continue;
+    r[0].thrust = 10.0 + static_cast<double>(k % 2);
+    s.add(k, r, StackedNorms{});
+  }
+  const auto res = s.result();
+  EXPECT_EQ(res.steps, 950);
+  EXPECT_EQ(res.missing_steps, 50);
+  EXPECT_DOUBLE_EQ(res.tv_thrust_early, 400.0 - 51.0);
+  EXPECT_EQ(res.status_steps[0], 950);
+}
+
 TEST(RunSummary, TracksMaxRollAndPitchInDegrees) {
   RunSummary s({0.01, 3, 2.0, 4.0}, 1);
   std::vector<UavRecord> r(1);
