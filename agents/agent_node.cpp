@@ -392,19 +392,27 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     std::vector<char> delivered(neighbours.size());
     bool first = true;
     while (!stop) {
-      // A restarted agent may wait up to the ready timeout for its first state, and so may a running
-      // one: a cut link or a partition can outlast the plant's step timeout, after which the plant flies
-      // on without this UAV and takes it back when its commands resume (the agent restarts from the
-      // newest state).  Never less than twice the step timeout, which the plant may spend on a dead agent.
-      const double state_wait = std::max(s.dds.ready_timeout, 2.0 * s.dds.step_timeout);
+      // The first state may take the ready timeout (the plant waits that long for the other agents),
+      // and never less than twice the step timeout, which the plant may spend on a dead agent.  Once
+      // flying, a cut link or a partition can outlast the plant's step timeout, after which the plant
+      // flies on without this UAV and takes it back when its commands resume (the agent restarts from
+      // the newest state); one that outlasts dds.rebuild_after (> step timeout) rebuilds the participant.
+      const double state_wait = first ? std::max(s.dds.ready_timeout, 2.0 * s.dds.step_timeout) : s.dds.rebuild_after;
       const auto state_deadline = Clock::now() + duration<double>(state_wait);
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
+        wait_and_drain();  // first: a process resumed after a stop finds what arrived meanwhile
+        if (!states.empty()) break;
         if (Clock::now() > state_deadline) {
+          if (!first) {
+            log->warn("no state for step {} from the plant for {:.1f} s: rebuilding this agent's participant",
+                      agent->next_step(), state_wait);
+            publish_status(msg::AgentPhase::AGENT_FAILED);
+            return AgentNode::kRebuild;
+          }
           log->error("no state for step {} from the plant within {:.1f} s", agent->next_step(), state_wait);
           publish_status(msg::AgentPhase::AGENT_FAILED);
           return 4;
         }
-        wait_and_drain();
       }
       if (stop) break;
       if (states.empty()) {
@@ -414,6 +422,13 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       }
       if (first && joining)
         while (states.size() > 1) states.pop_front();  // rejoin at the newest state, not at a backlog
+      // A backlog whose newest state says the plant stopped waiting for this agent (it lags, after a cut
+      // or a stop): the plant would reject every command for those steps as past.  Rejoin at the newest.
+      if (states.size() > 1 && states.back().agent_lost() && !states.back().final_step()) {
+        log->warn("the plant no longer waits for this agent: skipping {} queued states (steps {}..{})",
+                  states.size() - 1, states.front().step(), states[states.size() - 2].step());
+        while (states.size() > 1) states.pop_front();
+      }
       const msg::UavState st = states.front();
       states.pop_front();
       if (st.final_step()) {
@@ -427,6 +442,17 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         return 0;
       }
       const std::int64_t k = st.step();
+      // The plant says it no longer hears this agent's commands: for rebuild_after, rebuild.
+      if (!st.agent_lost()) {
+        unheard_since.reset();
+      } else if (!unheard_since) {
+        unheard_since = Clock::now();
+      } else if (Clock::now() - *unheard_since > duration<double>(s.dds.rebuild_after)) {
+        log->warn("step {}: the plant has not heard this agent's commands for {:.1f} s: rebuilding this agent's "
+                  "participant", k, s.dds.rebuild_after);
+        publish_status(msg::AgentPhase::AGENT_FAILED);
+        return AgentNode::kRebuild;
+      }
       if (st.uav_id() != opt.uav_id || !dds::all_finite(st.x()) || !dds::all_finite(st.v()) ||
           (!(first && joining) && k < agent->next_step())) {
         ++invalid_inputs;
@@ -532,6 +558,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
   std::uint64_t invalid_inputs = 0;
   std::uint64_t recovered_errors = 0;
   Clock::time_point last_status{};
+  std::optional<Clock::time_point> unheard_since;  // states say agent_lost since then
   bool running = false;
   bool published_error = false;
 
@@ -544,5 +571,6 @@ AgentNode::AgentNode(const Scenario& scenario, const Options& options, std::shar
     : impl_(std::make_unique<Impl>(scenario, options, std::move(log))) {}
 AgentNode::~AgentNode() = default;
 int AgentNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
+std::uint64_t AgentNode::steps() const { return impl_->steps; }
 
 }  // namespace hfc::agents

@@ -9,8 +9,14 @@
 //             UavController::step, publish the motor command and diagnostics for step k, then this
 //             UAV's virtual error for step k + 1
 //   end       on the plant's final state, report DONE and return 0
+//   cut off   flying, no state for dds.rebuild_after, or only states saying that this agent's commands
+//             do not reach the plant (UavState.agent_lost): report FAILED and return kRebuild.  The
+//             caller builds a new node, with a new participant, which rejoins as a restarted agent does.
+//             (Fast DDS 2.9.1's discovery server can keep a participant whose lease expired during a cut
+//             without its endpoints, so that nothing ever matches them again: README, DDS notes.)
 // Real-time mode does not wait for neighbours: it uses the newest error each has sent for a step <= k.
 #include <atomic>
+#include <cstdint>
 #include <memory>
 
 #include <spdlog/logger.h>
@@ -30,8 +36,15 @@ class AgentNode {
   AgentNode(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> log);
   ~AgentNode();
 
-  /// Runs until the plant's final step (0), a stop request (130) or a failure (1, or 4 for a timeout).
+  /// run()'s result when this node is cut off from the plant: build a new node and run it.
+  static constexpr int kRebuild = -1;
+
+  /// Runs until the plant's final step (0), a stop request (130), a failure (1, or 4 for a timeout) or
+  /// a cut-off (kRebuild).
   int run(const std::atomic<bool>& stop);
+
+  /// Control steps this node has run.
+  std::uint64_t steps() const;
 
  private:
   struct Impl;

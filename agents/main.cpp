@@ -28,8 +28,19 @@ int main(int argc, char** argv) {
   }
   const auto& stop = hfc::app::stop_flag();
   try {
-    hfc::agents::AgentNode node(*scenario, opt, log);
-    return node.run(stop);
+    // A node cut off from the plant asks for a new one (a new participant, which rejoins); three in a
+    // row that never fly a step mean the plant is not coming back.
+    constexpr int kMaxIdleRebuilds = 3;
+    for (int idle_rebuilds = 0;; ) {
+      hfc::agents::AgentNode node(*scenario, opt, log);
+      const int code = node.run(stop);
+      if (code != hfc::agents::AgentNode::kRebuild) return code;
+      idle_rebuilds = node.steps() > 0 ? 0 : idle_rebuilds + 1;
+      if (idle_rebuilds >= kMaxIdleRebuilds) {
+        log->error("cut off from the plant: {} rebuilt participants in a row flew no step", idle_rebuilds);
+        return hfc::app::kTimeout;
+      }
+    }
   } catch (const std::exception& e) {
     log->error("{}", e.what());
     return hfc::app::kFailure;

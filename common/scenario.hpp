@@ -33,6 +33,10 @@ struct DdsConfig {
   double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
   double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
   double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
+  /// [s] an agent that, once flying, gets no state from the plant, or only states saying its commands
+  /// do not arrive (UavState.agent_lost), for this long rebuilds its DDS participant and rejoins as a
+  /// restarted agent would; > step_timeout (default 2 x step_timeout).
+  double rebuild_after = 20.0;
   /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
   /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.
   std::string address = "127.0.0.1";

@@ -119,6 +119,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       p.diag[static_cast<size_t>(i)] = m;
     }
     for (auto& m : t.status) plant = m;
+    if (!t.status.empty()) plant_heard = Clock::now();
     for (auto& m : t.agents)
       if (m.uav_id() >= 1 && m.uav_id() <= n) agent_status[m.uav_id()] = m;
   }
@@ -168,6 +169,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       skip_gap = false;  // one gap per call: the caller logs it
     }
     plant_seen = plant;
+    plant_heard_seen = plant_heard;
     agents_seen = agent_status;
     return ready;
   }
@@ -379,8 +381,11 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       }
       if (next_step >= total) break;
       // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 3 x step_timeout
-      // (the plant may wait one step timeout for a dead agent, and its neighbours half of one).
-      const double idle = duration<double>(Clock::now() - progress_at).count();
+      // (the plant may wait one step timeout for a dead agent, and its neighbours half of one).  A plant
+      // that says it is running (its status, every second while it waits) is waited for.
+      const auto alive_at = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_RUNNING
+                                ? std::max(progress_at, plant_heard_seen) : progress_at;
+      const double idle = duration<double>(Clock::now() - alive_at).count();
       const bool plant_waiting = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_WAITING;
       const double limit = first ? 3.0 * s.dds.step_timeout : (plant_waiting ? 4.0 : 2.0) * s.dds.ready_timeout;
       if (idle > limit) {
@@ -461,6 +466,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   std::vector<std::pair<std::int64_t, std::int64_t>> gaps;  // [from, to) steps given up (main thread)
   std::optional<msg::PlantStatus> plant;
   std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
+  Clock::time_point plant_heard{};             // the last PlantStatus arrived, guarded by mutex
+  Clock::time_point plant_heard_seen{};        // main thread's copy
   fdds::DataReader* agent_status_reader = nullptr;
   std::map<int, msg::AgentStatus> agent_status;  // by UAV id, guarded by mutex
   std::map<int, msg::AgentStatus> agents_seen;   // main thread's copy

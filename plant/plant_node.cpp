@@ -208,6 +208,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   }
 
   void publish_status(msg::PlantPhase phase, const std::string& message = "") {
+    status_at = Clock::now();
     msg::PlantStatus st;
     st.phase(phase);
     st.step(plant.step_index());
@@ -243,6 +244,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       const UavState& x = plant.state(i);
       state.uav_id(static_cast<uint16_t>(i + 1));
       state.command_applied(modes[static_cast<size_t>(i)] == msg::UavMode::UAV_FLYING);
+      state.agent_lost(lost[static_cast<size_t>(i)] != 0);
       dds::put<6>(state.x(), x.x);
       dds::put<6>(state.v(), x.v);
       dds::write(state_writers[static_cast<size_t>(i)], state, *log);
@@ -308,14 +310,20 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       const auto step_start = Clock::now();
       publish_states(false);
       // Lockstep waits for every live agent, at most step_timeout; real time until the step's end.
-      const Clock::time_point deadline = lockstep ? Clock::now() + duration_cast<Clock::duration>(duration<double>(s.dds.step_timeout))
+      Clock::time_point deadline = lockstep ? Clock::now() + duration_cast<Clock::duration>(duration<double>(s.dds.step_timeout))
                                      : t0 + duration_cast<Clock::duration>(period * static_cast<double>(k + 1));
       {
         auto all_in = [&] {
           std::lock_guard<std::mutex> lock(mutex);
           return commands_complete(k);
         };
-        while (!all_in() && !stop && Clock::now() < deadline) wait_and_drain(deadline);
+        for (auto turn = Clock::now(); !all_in() && !stop && Clock::now() < deadline; turn = Clock::now()) {
+          wait_and_drain(deadline);
+          if (!lockstep) continue;
+          // A turn takes at most a few ms: time this process did not run (stopped) is not the agents'.
+          if (const auto now = Clock::now(); now - turn > seconds(1)) deadline += now - turn;
+          if (Clock::now() - status_at > seconds(1)) publish_status(msg::PlantPhase::PLANT_RUNNING);  // alive, waiting
+        }
         if (stop) return 130;
         std::lock_guard<std::mutex> lock(mutex);
         std::ostringstream late;
@@ -413,6 +421,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   SwarmPlant plant;
   CommandArbiter arbiter;  // guarded by `mutex` (validation runs in the listener)
 
+  Clock::time_point status_at{};  // the last PlantStatus written
   std::vector<fdds::DataWriter*> state_writers;
   fdds::DataWriter* telemetry_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;

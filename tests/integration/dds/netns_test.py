@@ -11,8 +11,8 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               the run completes, and it is still exact.
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
-              error re-converges (100 s).  Passing since the restart fix, but not yet in ctest: two
-              passes are too few for a random-loss test that would block every submission (README).
+              error re-converges (100 s).  Agents cut off for dds.rebuild_after (6 s here) rebuild their
+              participants: the discovery server can keep one without its endpoints (README).
 """
 import contextlib
 import json
@@ -243,9 +243,14 @@ def netfaults(bin_dir, domain):
         check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s diverged %s" % (s["steps"], s["diverged"]))
         final = s["bounds"]["formation_error"]
         check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        agents = open(swarm.log("agents_a")).read() + open(swarm.log("agents_b")).read()
+        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] \S+ \[warning\] .*rebuilding this agent's participant", agents)))
+        skipped = re.search(r"Skipping", open(swarm.log("ds")).read())
         print("30 %% loss from t = %.1f s (%s packets dropped), link down from t = %.1f s to %.1f s; edges went "
-              "STALE and LOST and came back; formation error bound at the end %.3g m" % (
-                  t_loss, dropped.group(1) if dropped else "?", t_cut, t_up, final))
+              "STALE and LOST and came back; agents that rebuilt their participant: %s%s; formation error bound "
+              "at the end %.3g m" % (t_loss, dropped.group(1) if dropped else "?", t_cut, t_up,
+                                      ",".join(rebuilt) or "none",
+                                      " (the server skipped endpoints of a participant)" if skipped else "", final))
 
 
 CASES = {"multihost": multihost, "netfaults": netfaults}

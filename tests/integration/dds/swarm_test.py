@@ -9,6 +9,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
   realtime           --realtime paces to wall time and reports deadline misses
   kill_restart       agent 3 killed (SIGKILL) at t = 20 s and started again at 25 s rejoins; the swarm re-converges
+  plant_pause        the plant stopped (SIGSTOP) for 10 s: every agent, cut off for rebuild_after, rebuilds its
+                     participant and rejoins; the swarm re-converges
   monitor_pause      the monitor stopped (SIGSTOP) for twice the participant lease: it gives up the steps it
                      missed, says so in summary.json, and records the rest exactly
   hostile            hostile samples (NaN, unknown UAV, past/future step, over-limit force, impostor) are rejected
@@ -358,6 +360,45 @@ def line_view(bin_dir, domain):
         print("%d plain lines, e.g. %s" % (len(lines), lines[-1]))
 
 
+def plant_pause(bin_dir, domain):
+    """The plant SIGSTOPped for 10 s at t = 10 s.  Every agent, without a state for dds.rebuild_after
+    (8 s here), rebuilds its participant (the remedy for a participant the discovery server keeps without
+    its endpoints, README) and rejoins as a restarted agent does; the plant, resumed, takes the new
+    participants over, and the formation re-converges by the end."""
+    duration = 90
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        cfg = overlay(tmp, "dds: {step_timeout: 4.0}\n")  # rebuild_after 8 s; the monitor waits 12 s for a step
+        out = os.path.join(tmp, "dds")
+        log = os.path.join(tmp, "launch.log")
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--out", out])
+        wait_sim_time(log, 10.0, procs)
+        m = re.search(r"started plant \(pid (\d+)\)", open(log).read())
+        check(m, "no plant pid in the launch log:\n" + harness.tail(log))
+        plant = int(m.group(1))  # hfc_launch's child, which this test started
+        os.kill(plant, signal.SIGSTOP)
+        stopped_at = harness.sim_time(log)
+        try:
+            time.sleep(10.0)
+        finally:
+            os.kill(plant, signal.SIGCONT)
+        codes = procs.wait_all(900)
+        text = open(log).read()
+        check(codes["launch"] == 0, "exit codes %s:\n%s" % (codes, text[-3000:]))
+        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] \S+ \[warning\] no state for step \d+ from the plant for "
+                                        r"[0-9.]+ s: rebuilding", text)))
+        check(rebuilt == [str(i) for i in range(1, 7)], "agents that rebuilt their participant: %s:\n%s" % (
+            rebuilt, text[-3000:]))
+        rejoined = re.findall(r"\[agent-(\d)\s*\] \S+ \[info\] rejoined at step (\d+)", text)
+        check(sorted(set(a for a, _ in rejoined)) == rebuilt, "agents that rejoined: %s" % rejoined)
+        s = json.load(open(os.path.join(out, "summary.json")))
+        check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s, diverged %s" % (s["steps"], s["diverged"]))
+        final = s["bounds"]["formation_error"]
+        check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        print("plant stopped at t = %.2f s for 10 s: agents %s rebuilt their participants and rejoined at steps %s; "
+              "formation error bound at the end %.3g m" % (stopped_at, ",".join(rebuilt),
+                                                           ",".join(k for _, k in rejoined), final))
+
+
 def monitor_pause(bin_dir, domain):
     """The monitor SIGSTOPped for 8 s (twice the 4 s participant lease) from t = 5 s, then resumed.  The
     writers drop it and match it again; it gives up the steps it missed (they are not resent: VOLATILE),
@@ -409,7 +450,8 @@ def monitor_pause(bin_dir, domain):
 
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
-         "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause}
+         "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause,
+         "plant_pause": plant_pause}
 
 if __name__ == "__main__":
     harness.private_shm()

@@ -73,6 +73,9 @@ TEST(ScenarioLoader, LoadsThePaperScenarioExactly) {
   EXPECT_NEAR(s.reference.phase_step, M_PI / 3, 1e-15);
   EXPECT_NEAR(s.disturbance.phase_step(3), -M_PI / 6, 1e-15);
   EXPECT_EQ(s.controller_params(0).differentiator.tsc_window_steps, 10);
+  // DDS timeouts: rebuild_after defaults to twice the step timeout.
+  EXPECT_DOUBLE_EQ(s.dds.step_timeout, 10.0);
+  EXPECT_DOUBLE_EQ(s.dds.rebuild_after, 20.0);
 }
 
 TEST(ScenarioLoader, ResolvesTheProfilesFileAgainstTheFileThatNamesIt) {
@@ -161,6 +164,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "bad.yaml:position_loop.lambda: must be > 0, got -2"},
         Malformed{"BadDiscoveryServer", replaced(P, "  rate_factor: 1.0 ", "  discovery_server: 10.0.0.1:99999\n  rate_factor: 1.0 "),
                   "bad.yaml:dds.discovery_server: '10.0.0.1:99999': port '99999' is not in 1..65535"},
+        Malformed{"RebuildBeforeTheStepTimeout",
+                  replaced(P, "  rate_factor: 1.0 ", "  rebuild_after: 10.0\n  rate_factor: 1.0 "),
+                  "bad.yaml:dds.rebuild_after: must be greater than dds.step_timeout"},
         Malformed{"NotAMapping", replaced(P, "introduction: {gamma1: 4.0, gamma2: 2.0}", "introduction: [4, 2]"),
                   "bad.yaml:introduction: must be a mapping"}),
     [](const testing::TestParamInfo<Malformed>& p) { return std::string(p.param.name); });
