@@ -365,6 +365,10 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     const auto ready_deadline = Clock::now() + duration<double>(s.dds.ready_timeout);
     while (!missing().empty() && !stop) {
       if (Clock::now() > ready_deadline) {
+        if (opt.rebuilt) {
+          log->warn("rebuilt participant not ready after {:.0f} s; still unmatched:{}", s.dds.ready_timeout, missing());
+          return AgentNode::kRebuild;
+        }
         log->error("not ready after {:.0f} s; still unmatched:{}", s.dds.ready_timeout, missing());
         publish_status(msg::AgentPhase::AGENT_FAILED);
         return 4;
@@ -403,7 +407,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
         wait_and_drain();  // first: a process resumed after a stop finds what arrived meanwhile
         if (!states.empty()) break;
         if (Clock::now() > state_deadline) {
-          if (!first) {
+          if (!first || opt.rebuilt) {
             log->warn("no state for step {} from the plant for {:.1f} s: rebuilding this agent's participant",
                       agent->next_step(), state_wait);
             publish_status(msg::AgentPhase::AGENT_FAILED);
@@ -572,5 +576,22 @@ AgentNode::AgentNode(const Scenario& scenario, const Options& options, std::shar
 AgentNode::~AgentNode() = default;
 int AgentNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
 std::uint64_t AgentNode::steps() const { return impl_->steps; }
+
+bool AgentNode::wait_for_interface(const Scenario& scenario, const std::atomic<bool>& stop, spdlog::logger& log) {
+  if (dds::interface_up(scenario.dds)) return true;
+  log.warn("waiting for an interface that is up with {} before rebuilding", dds::bound_address(scenario.dds));
+  const auto until = Clock::now() + std::chrono::duration<double>(scenario.dds.ready_timeout);
+  while (!dds::interface_up(scenario.dds)) {
+    if (stop) return false;
+    if (Clock::now() > until) {
+      log.error("no interface came up with {} within {:.0f} s", dds::bound_address(scenario.dds),
+                scenario.dds.ready_timeout);
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  log.info("{} is up again", dds::bound_address(scenario.dds));
+  return true;
+}
 
 }  // namespace hfc::agents

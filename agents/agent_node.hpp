@@ -30,6 +30,7 @@ class AgentNode {
   struct Options {
     int uav_id = 1;              ///< 1-based
     bool expect_monitor = true;  ///< wait for a monitor to match before READY, and publish diagnostics
+    bool rebuilt = false;        ///< replaces a node that was cut off: its start-up timeouts ask for another
   };
 
   /// Creates every DDS entity; throws std::runtime_error naming what failed.
@@ -45,6 +46,10 @@ class AgentNode {
 
   /// Control steps this node has run.
   std::uint64_t steps() const;
+
+  /// Before a rebuild: waits (at most dds.ready_timeout) until this host's DDS interface is up, since a
+  /// participant built while it is down never communicates.  False on a timeout or a stop request.
+  static bool wait_for_interface(const Scenario& scenario, const std::atomic<bool>& stop, spdlog::logger& log);
 
  private:
   struct Impl;

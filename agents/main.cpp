@@ -2,6 +2,8 @@
 // Exit codes: see common/app/process_main.hpp and the README.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
+
 #include "agents/agent_node.hpp"
 #include "common/app/process_main.hpp"
 
@@ -31,15 +33,22 @@ int main(int argc, char** argv) {
     // A node cut off from the plant asks for a new one (a new participant, which rejoins); three in a
     // row that never fly a step mean the plant is not coming back.
     constexpr int kMaxIdleRebuilds = 3;
-    for (int idle_rebuilds = 0;; ) {
-      hfc::agents::AgentNode node(*scenario, opt, log);
-      const int code = node.run(stop);
-      if (code != hfc::agents::AgentNode::kRebuild) return code;
-      idle_rebuilds = node.steps() > 0 ? 0 : idle_rebuilds + 1;
+    for (int idle_rebuilds = 0;;) {
+      std::uint64_t steps = 0;
+      {
+        hfc::agents::AgentNode node(*scenario, opt, log);
+        const int code = node.run(stop);
+        if (code != hfc::agents::AgentNode::kRebuild) return code;
+        steps = node.steps();
+      }  // the old participant is gone before the new one exists
+      idle_rebuilds = steps > 0 ? 0 : idle_rebuilds + 1;
       if (idle_rebuilds >= kMaxIdleRebuilds) {
         log->error("cut off from the plant: {} rebuilt participants in a row flew no step", idle_rebuilds);
         return hfc::app::kTimeout;
       }
+      opt.rebuilt = true;
+      if (!hfc::agents::AgentNode::wait_for_interface(*scenario, stop, *log))
+        return stop ? hfc::app::kInterrupted : hfc::app::kTimeout;
     }
   } catch (const std::exception& e) {
     log->error("{}", e.what());

@@ -1,5 +1,10 @@
 #include "common/dds/participant.hpp"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
@@ -148,8 +153,29 @@ void load_profiles(const DdsConfig& cfg) {
 
 std::string participant_profile(const DdsConfig& cfg) { return "hfc_" + cfg.transport; }
 
+std::string bound_address(const DdsConfig& cfg) { return env_or("HFC_DDS_ADDRESS", cfg.address); }
+
+bool interface_up(const DdsConfig& cfg) {
+  if (cfg.transport != "udp") return true;
+  const std::string address = bound_address(cfg);
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) != 0) return true;  // cannot tell: let Fast DDS try
+  bool up = false;
+  for (const ifaddrs* a = list; a && !up; a = a->ifa_next) {
+    if (!a->ifa_addr || a->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(a->ifa_addr)->sin_addr, text, sizeof text);
+    up = address == text && (a->ifa_flags & IFF_UP) && (a->ifa_flags & IFF_RUNNING);
+  }
+  freeifaddrs(list);
+  return up;
+}
+
 Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string& name)
     : profile_(participant_profile(cfg)) {
+  if (!interface_up(cfg))
+    throw std::runtime_error("no interface that is up carries " + bound_address(cfg) + " (dds.address / HFC_DDS_ADDRESS): "
+                             "a participant created now would never communicate");
   load_profiles(cfg);
   fdds::DomainParticipantQos qos;
   if (factory()->get_participant_qos_from_profile(profile_, qos) != ReturnCode_t::RETCODE_OK)
@@ -173,7 +199,7 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
       }
     }
   }
-  place(qos, env_or("HFC_DDS_ADDRESS", cfg.address), peers);
+  place(qos, bound_address(cfg), peers);
   if (const std::string servers = env_or("ROS_DISCOVERY_SERVER", cfg.discovery_server); !servers.empty()) {
     if (qos.transport().user_transports.empty() ||
         !std::dynamic_pointer_cast<UDPv4TransportDescriptor>(qos.transport().user_transports.front()))

@@ -29,6 +29,15 @@ void load_profiles(const DdsConfig& cfg);
 /// Participant profile for the configured transport: "hfc_shm" or "hfc_udp".
 std::string participant_profile(const DdsConfig& cfg);
 
+/// The UDP address this process binds to: env HFC_DDS_ADDRESS, else dds.address.
+std::string bound_address(const DdsConfig& cfg);
+
+/// Whether a participant could communicate now: on UDP, an interface that is up and running carries
+/// bound_address(cfg).  Fast DDS 2.9 filters out a whitelisted interface that is not ("All whitelist
+/// interfaces were filtered out"), and such a participant never sends or receives, even once the
+/// interface comes up.  Always true on shared memory.
+bool interface_up(const DdsConfig& cfg);
+
 class Participant {
  public:
   /// swarm_size sizes the UDP maxInitialPeersRange (2N + 8); name is the participant name.

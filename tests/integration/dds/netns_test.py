@@ -238,7 +238,9 @@ def netfaults(bin_dir, domain):
         states = [(float(t), int(s), int(l)) for t, s, l in lines]
         check(any(s > 0 for t, s, l in states if t >= t_loss), "no edge went STALE:\n" + text[-3000:])
         check(any(l > 0 for t, s, l in states if t >= t_cut), "no edge went LOST:\n" + text[-3000:])
-        check(states and states[-1][1] == 0 and states[-1][2] == 0, "edges not ALIVE at the end: %s" % states[-3:])
+        # The last line drawn during the flight: the one after it is drawn once agents have begun to exit.
+        flying = [x for x in states if x[0] < duration]
+        check(flying and flying[-1][1] == 0 and flying[-1][2] == 0, "edges not ALIVE at the end: %s" % flying[-3:])
         s = json.load(open(os.path.join(swarm.out, "summary.json")))
         check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s diverged %s" % (s["steps"], s["diverged"]))
         final = s["bounds"]["formation_error"]
