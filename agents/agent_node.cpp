@@ -186,11 +186,14 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
     return st.current_count;
   }
 
-  /// What is still missing before READY; empty when ready.
+  /// What is still missing before READY; empty when ready.  A rebuilt node needs the plant only: it
+  /// rejoins with every neighbour taken as lost until its errors arrive, and a neighbour or a monitor
+  /// that is gone for good must not keep it out.
   std::string missing() const {
     std::ostringstream os;
     if (matched_count(state_reader) < 1) os << " plant state writer;";
     if (matched_count(command_writer) < 1) os << " plant command reader;";
+    if (opt.rebuilt) return os.str();
     if (matched_count(error_writer) < out_degree) os << " out-neighbours " << matched_count(error_writer) << "/" << out_degree << ";";
     for (size_t j = 0; j < error_readers.size(); ++j)
       if (matched_count(error_readers[j]) < 1) os << " virtual error of UAV " << neighbours[j].index + 1 << ";";
@@ -403,9 +406,18 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       // the newest state); one that outlasts dds.rebuild_after (> step timeout) rebuilds the participant.
       const double state_wait = first ? std::max(s.dds.ready_timeout, 2.0 * s.dds.step_timeout) : s.dds.rebuild_after;
       const auto state_deadline = Clock::now() + duration<double>(state_wait);
+      std::optional<Clock::time_point> plant_done_at;
       while (states.empty() && !stop && plant_phase != msg::PlantPhase::PLANT_FAILED) {
         wait_and_drain();  // first: a process resumed after a stop finds what arrived meanwhile
         if (!states.empty()) break;
+        // The plant is done, and its final state (another topic) has not come within 2 s: it never will.
+        if (plant_phase == msg::PlantPhase::PLANT_DONE && !plant_done_at) plant_done_at = Clock::now();
+        if (plant_done_at && Clock::now() - *plant_done_at > seconds(2)) {
+          log->warn("the plant is done, and its final state never reached this agent (step {})", agent->next_step());
+          publish_status(msg::AgentPhase::AGENT_DONE);
+          status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+          return 0;
+        }
         if (Clock::now() > state_deadline) {
           if (!first || opt.rebuilt) {
             log->warn("no state for step {} from the plant for {:.1f} s: rebuilding this agent's participant",

@@ -35,12 +35,15 @@ int main(int argc, char** argv) {
     constexpr int kMaxIdleRebuilds = 3;
     for (int idle_rebuilds = 0;;) {
       std::uint64_t steps = 0;
-      {
+      try {
         hfc::agents::AgentNode node(*scenario, opt, log);
         const int code = node.run(stop);
         if (code != hfc::agents::AgentNode::kRebuild) return code;
         steps = node.steps();
-      }  // the old participant is gone before the new one exists
+      } catch (const std::exception& e) {  // the old participant is gone before the new one exists
+        if (!opt.rebuilt) throw;
+        log->warn("rebuilding failed: {}", e.what());  // a link that flapped again: try again
+      }
       idle_rebuilds = steps > 0 ? 0 : idle_rebuilds + 1;
       if (idle_rebuilds >= kMaxIdleRebuilds) {
         log->error("cut off from the plant: {} rebuilt participants in a row flew no step", idle_rebuilds);

@@ -35,7 +35,7 @@ struct DdsConfig {
   double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
   /// [s] an agent that, once flying, gets no state from the plant, or only states saying its commands
   /// do not arrive (UavState.agent_lost), for this long rebuilds its DDS participant and rejoins as a
-  /// restarted agent would; > step_timeout (default 2 x step_timeout).
+  /// restarted agent would; >= 1.5 x step_timeout (default 2 x step_timeout).
   double rebuild_after = 20.0;
   /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
   /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.

@@ -365,8 +365,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     d.read("edge_lost_after", s.dds.edge_lost_after, false, positive());
     s.dds.rebuild_after = 2.0 * s.dds.step_timeout;
     d.read("rebuild_after", s.dds.rebuild_after, false, positive());
-    if (s.dds.rebuild_after <= s.dds.step_timeout)
-      d.report("rebuild_after", "must be greater than dds.step_timeout: the plant may wait one step timeout "
+    if (s.dds.rebuild_after < 1.5 * s.dds.step_timeout)
+      d.report("rebuild_after", "must be at least 1.5 x dds.step_timeout: the plant may wait one step timeout "
                                 "for a dead agent, and its neighbours for it");
     d.read("address", s.dds.address);
     d.read("discovery_server", s.dds.discovery_server);

@@ -75,6 +75,6 @@ dds:
   ready_timeout: 30.0              # [s] the plant waits this long for every agent to be ready
   step_timeout: 10.0               # [s] a lockstep wait longer than this is an error
   # rebuild_after: [s] a flying agent cut off from the plant this long rebuilds its participant and
-  #   rejoins; > step_timeout, and 2 x step_timeout unless given
+  #   rejoins; >= 1.5 x step_timeout, and 2 x step_timeout unless given
   realtime: false                  # false: lockstep (exact); true: paced to wall time
   rate_factor: 1.0                 # real-time speed-up

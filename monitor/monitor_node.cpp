@@ -136,9 +136,14 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   }
 
   /// Waits for a wake-up (at most 2 ms), drains, and moves out the complete steps in order.  With
-  /// `skip_gap`, steps that will never come are given up: the oldest missing ones when a later step is
-  /// complete.  That happens to a monitor paused (SIGSTOP, Ctrl-Z) past the participant lease: the
-  /// writers drop it, match it again when it resumes, and being VOLATILE do not resend what it missed.
+  /// `skip_gap`, what will never come is given up while a later step is complete (samples arrive in
+  /// order per writer, so nothing older is still on its way):
+  ///  - a step whose telemetry is here is recorded without the diagnostics that are missing (a UAV's
+  ///    controller fields keep their last values, as for a lost agent): an agent cut off and rebuilt
+  ///    loses the diagnostics its old participant never got acknowledged;
+  ///  - steps without telemetry are a gap.  That happens to a monitor paused (SIGSTOP, Ctrl-Z) past the
+  ///    participant lease: the writers drop it, match it again when it resumes, and being VOLATILE do
+  ///    not resend what it missed.
   std::vector<Pending> wait_for_steps(bool skip_gap = false) {
     {
       std::unique_lock<std::mutex> lock(mutex);
@@ -163,10 +168,18 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       auto later = pending.upper_bound(next_record);
       while (later != pending.end() && !complete(later->first)) ++later;
       if (later == pending.end()) break;
-      gaps.emplace_back(next_record, later->first);
-      pending.erase(pending.begin(), later);
-      next_record = later->first;
-      skip_gap = false;  // one gap per call: the caller logs it
+      if (it != pending.end() && it->second.telemetry) {
+        ++partial_steps;
+        ready.push_back(std::move(it->second));
+        pending.erase(it);
+        ++next_record;
+        continue;
+      }
+      auto resume = pending.upper_bound(next_record);  // the next step with telemetry (`later` has it)
+      while (!resume->second.telemetry) ++resume;
+      gaps.emplace_back(next_record, resume->first);
+      pending.erase(pending.begin(), resume);
+      next_record = resume->first;
     }
     plant_seen = plant;
     plant_heard_seen = plant_heard;
@@ -299,8 +312,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   std::string gaps_json() const {
     std::string j = "[";
     for (const auto& [from, to] : gaps)
-      j += (j.size() > 1 ? ", [" : "[") + std::to_string(static_cast<double>(from) * s.t_step) + ", " +
-           std::to_string(static_cast<double>(to) * s.t_step) + "]";
+      j += (j.size() > 1 ? ", [" : "[") + json_number(static_cast<double>(from) * s.t_step) + ", " +
+           json_number(static_cast<double>(to) * s.t_step) + "]";
     return j + "]";
   }
 
@@ -337,14 +350,17 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       // A turn takes at most a few ms: time this process did not run (stopped, or starved) is not time
       // spent waiting for a step.
       if (const auto turn = Clock::now(); turn - last_turn > seconds(1)) {
-        log->warn("this monitor did not run for {:.1f} s", duration<double>(turn - last_turn).count());
+        log->warn("this monitor was stopped or busy for {:.1f} s", duration<double>(turn - last_turn).count());
         progress_at += turn - last_turn;
       }
       last_turn = Clock::now();
       // Missing steps are given up, if a later step is complete, after a step timeout without progress
       // or once the plant has ended.
-      const bool stuck = first && (plant_ended() || duration<double>(last_turn - progress_at).count() > s.dds.step_timeout);
+      // Before the first step only once the plant has stepped (a monitor that missed step 0).
+      const bool stuck = (first || (plant_seen && plant_seen->step() > 0)) &&
+                         (plant_ended() || duration<double>(last_turn - progress_at).count() > s.dds.step_timeout);
       const size_t gaps_before = gaps.size();
+      const std::uint64_t partial_before = partial_steps;
       for (Pending& p : wait_for_steps(stuck)) {
         if (!first) first = Clock::now();
         const std::int64_t k = p.telemetry->step();
@@ -357,13 +373,17 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
         ++recorded;
         next_step = k + 1;
       }
-      if (gaps.size() > gaps_before) {
-        const auto& [from, to] = gaps.back();
+      for (size_t g = gaps_before; g < gaps.size(); ++g) {
+        const auto& [from, to] = gaps[g];
         log->warn("steps {} to {} (t = {:.3f} to {:.3f} s) never arrived, recording again from t = {:.3f} s: was "
                   "this monitor paused longer than the participant lease? (summary.json: missing_steps, dds.gaps)",
-                  from, to - 1, static_cast<double>(from) * s.t_step, static_cast<double>(to) * s.t_step,
+                  from, to - 1, static_cast<double>(from) * s.t_step, static_cast<double>(to - 1) * s.t_step,
                   static_cast<double>(to) * s.t_step);
       }
+      if (partial_steps > partial_before)
+        log->warn("recorded {} step(s) without the diagnostics of some agent, which never arrived (an agent cut off "
+                  "and rebuilt?); its controller fields keep their last values (summary.json: "
+                  "dds.steps_without_diagnostics)", partial_steps - partial_before);
       const auto now = Clock::now();
       if (view && now - last_print > duration<double>(redraw)) {
         const double dt = duration<double>(now - rate_mark).count();
@@ -383,7 +403,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       // Never wait forever: no plant and no step for 2 x ready_timeout, or a stalled run for 3 x step_timeout
       // (the plant may wait one step timeout for a dead agent, and its neighbours half of one).  A plant
       // that says it is running (its status, every second while it waits) is waited for.
-      const auto alive_at = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_RUNNING
+      const auto alive_at = first && plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_RUNNING
                                 ? std::max(progress_at, plant_heard_seen) : progress_at;
       const double idle = duration<double>(Clock::now() - alive_at).count();
       const bool plant_waiting = plant_seen && plant_seen->phase() == msg::PlantPhase::PLANT_WAITING;
@@ -436,7 +456,8 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
                     {{"dds", "{\"transport\": \"" + s.dds.transport + "\", \"domain\": " + std::to_string(s.dds.domain) +
                                  ", \"held_commands\": " + std::to_string(held) +
                                  ", \"deadline_misses\": " + std::to_string(misses) +
-                                 ", \"gaps\": " + gaps_json() + "}"},
+                                 ", \"gaps\": " + gaps_json() +
+                                 ", \"steps_without_diagnostics\": " + std::to_string(partial_steps) + "}"},
                      {"faults", fault_report().to_json()}});
     const auto& norms = recorder.last_norms();
     const std::int64_t missing = recorder.summary().result().missing_steps;
@@ -464,6 +485,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   std::map<std::int64_t, Pending> pending;
   std::int64_t next_record = 0;
   std::vector<std::pair<std::int64_t, std::int64_t>> gaps;  // [from, to) steps given up (main thread)
+  std::uint64_t partial_steps = 0;  // steps recorded without some agent's diagnostics (main thread)
   std::optional<msg::PlantStatus> plant;
   std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
   Clock::time_point plant_heard{};             // the last PlantStatus arrived, guarded by mutex

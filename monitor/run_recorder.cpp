@@ -13,13 +13,6 @@ void append(std::string& s, double v) {
   s.append(buf, res.ptr);
 }
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::string s;
-  append(s, v);
-  return s;
-}
-
 std::string json_string(const std::string& v) {
   std::string s = "\"";
   for (char c : v) {
@@ -34,6 +27,13 @@ std::string json_string(const std::string& v) {
 }
 
 }  // namespace
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::string s;
+  append(s, v);
+  return s;
+}
 
 std::vector<std::string> RunRecorder::columns(int n_uavs) {
   static const char* per_uav[] = {"x",        "y",          "z",          "vx",         "vy",     "vz",

@@ -16,6 +16,9 @@
 
 namespace hfc::monitor {
 
+/// v as a JSON number, whatever the locale (shortest round trip); "null" if not finite.
+std::string json_number(double v);
+
 struct RunMetadata {
   std::string scenario;       ///< scenario name
   std::string config_file;    ///< path it was loaded from

@@ -240,21 +240,29 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
     state.t(plant.time());
     state.step(plant.step_index());
     state.final_step(final_step);
+    const std::vector<char> lost_now = lost_copy();
     for (int i = 0; i < n; ++i) {
       const UavState& x = plant.state(i);
       state.uav_id(static_cast<uint16_t>(i + 1));
       state.command_applied(modes[static_cast<size_t>(i)] == msg::UavMode::UAV_FLYING);
-      state.agent_lost(lost[static_cast<size_t>(i)] != 0);
+      state.agent_lost(lost_now[static_cast<size_t>(i)] != 0);
       dds::put<6>(state.x(), x.x);
       dds::put<6>(state.v(), x.v);
       dds::write(state_writers[static_cast<size_t>(i)], state, *log);
     }
   }
 
+  /// `lost`, which the listener also writes (a command from a lost agent).
+  std::vector<char> lost_copy() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return lost;
+  }
+
   void publish_telemetry() {
     if (!telemetry_writer) return;
     telemetry.step(plant.step_index());
     telemetry.t(plant.time());
+    const std::vector<char> lost_now = lost_copy();
     for (int i = 0; i < n; ++i) {
       msg::UavTruth& u = telemetry.uavs()[static_cast<size_t>(i)];
       const UavState& x = plant.state(i);
@@ -264,7 +272,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
       dds::put<6>(u.w(), plant.uncertainty(i));
       dds::put<4>(u.applied_motor_forces(), applied[static_cast<size_t>(i)]);
       u.mode(modes[static_cast<size_t>(i)]);
-      u.agent_lost(lost[static_cast<size_t>(i)] != 0);
+      u.agent_lost(lost_now[static_cast<size_t>(i)] != 0);
     }
     telemetry.held_commands(held_count);
     telemetry.deadline_misses(deadline_misses);
@@ -317,12 +325,14 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
           std::lock_guard<std::mutex> lock(mutex);
           return commands_complete(k);
         };
-        for (auto turn = Clock::now(); !all_in() && !stop && Clock::now() < deadline; turn = Clock::now()) {
-          wait_and_drain(deadline);
-          if (!lockstep) continue;
+        for (auto turn = step_start; !all_in() && !stop;) {
           // A turn takes at most a few ms: time this process did not run (stopped) is not the agents'.
-          if (const auto now = Clock::now(); now - turn > seconds(1)) deadline += now - turn;
-          if (Clock::now() - status_at > seconds(1)) publish_status(msg::PlantPhase::PLANT_RUNNING);  // alive, waiting
+          const auto now = Clock::now();
+          if (lockstep && now - turn > seconds(1)) deadline += now - turn;
+          if (now >= deadline) break;
+          wait_and_drain(deadline);
+          turn = Clock::now();
+          if (lockstep && turn - status_at > seconds(1)) publish_status(msg::PlantPhase::PLANT_RUNNING);  // alive, waiting
         }
         if (stop) return 130;
         std::lock_guard<std::mutex> lock(mutex);
@@ -428,7 +438,7 @@ struct PlantNode::Impl : public fdds::DataReaderListener {
   fdds::DataReader* command_reader = nullptr;
   fdds::DataReader* agent_status_reader = nullptr;
 
-  std::mutex mutex;  // guards `woken`, `commands`, `current_step` and `rejected`; the rest is the main thread's
+  std::mutex mutex;  // guards `woken`, `commands`, `current_step`, `rejected` and `lost`; the rest is the main thread's
   std::condition_variable cv;
   bool woken = false;
   std::vector<std::map<std::int64_t, Vec4>> commands;  // per UAV, by step

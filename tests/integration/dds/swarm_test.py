@@ -364,13 +364,17 @@ def plant_pause(bin_dir, domain):
     """The plant SIGSTOPped for 10 s at t = 10 s.  Every agent, without a state for dds.rebuild_after
     (8 s here), rebuilds its participant (the remedy for a participant the discovery server keeps without
     its endpoints, README) and rejoins as a restarted agent does; the plant, resumed, takes the new
-    participants over, and the formation re-converges by the end."""
+    participants over, and the formation re-converges by the end.  UDP on loopback: on shared memory a
+    rebuilt participant once never matched the resumed plant (3 x 30 s; README).  The plant's own
+    participant may lose its matches while it is stopped: the monitor may miss the steps around the
+    resume, which must then be named in dds.gaps."""
     duration = 90
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         cfg = overlay(tmp, "dds: {step_timeout: 4.0}\n")  # rebuild_after 8 s; the monitor waits 12 s for a step
         out = os.path.join(tmp, "dds")
         log = os.path.join(tmp, "launch.log")
-        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--out", out])
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--transport", "udp",
+                                             "--out", out])
         wait_sim_time(log, 10.0, procs)
         m = re.search(r"started plant \(pid (\d+)\)", open(log).read())
         check(m, "no plant pid in the launch log:\n" + harness.tail(log))
@@ -391,9 +395,14 @@ def plant_pause(bin_dir, domain):
         rejoined = re.findall(r"\[agent-(\d)\s*\] \S+ \[info\] rejoined at step (\d+)", text)
         check(sorted(set(a for a, _ in rejoined)) == rebuilt, "agents that rejoined: %s" % rejoined)
         s = json.load(open(os.path.join(out, "summary.json")))
-        check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s, diverged %s" % (s["steps"], s["diverged"]))
+        gaps = s["dds"]["gaps"]
+        check(s["steps"] + s["missing_steps"] == duration * 1000 and not s["diverged"],
+              "steps %s + missing %s, diverged %s" % (s["steps"], s["missing_steps"], s["diverged"]))
+        check(all(stopped_at - 0.5 <= t0 and t1 <= stopped_at + 2.0 for t0, t1 in gaps),
+              "steps missing away from the stop at t = %.2f s: %s" % (stopped_at, gaps))
         final = s["bounds"]["formation_error"]
         check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        print("%d steps the monitor missed around the resume (%s); " % (s["missing_steps"], gaps), end="")
         print("plant stopped at t = %.2f s for 10 s: agents %s rebuilt their participants and rejoined at steps %s; "
               "formation error bound at the end %.3g m" % (stopped_at, ",".join(rebuilt),
                                                            ",".join(k for _, k in rejoined), final))

@@ -165,8 +165,8 @@ INSTANTIATE_TEST_SUITE_P(
         Malformed{"BadDiscoveryServer", replaced(P, "  rate_factor: 1.0 ", "  discovery_server: 10.0.0.1:99999\n  rate_factor: 1.0 "),
                   "bad.yaml:dds.discovery_server: '10.0.0.1:99999': port '99999' is not in 1..65535"},
         Malformed{"RebuildBeforeTheStepTimeout",
-                  replaced(P, "  rate_factor: 1.0 ", "  rebuild_after: 10.0\n  rate_factor: 1.0 "),
-                  "bad.yaml:dds.rebuild_after: must be greater than dds.step_timeout"},
+                  replaced(P, "  rate_factor: 1.0 ", "  rebuild_after: 14.0\n  rate_factor: 1.0 "),
+                  "bad.yaml:dds.rebuild_after: must be at least 1.5 x dds.step_timeout"},
         Malformed{"NotAMapping", replaced(P, "introduction: {gamma1: 4.0, gamma2: 2.0}", "introduction: [4, 2]"),
                   "bad.yaml:introduction: must be a mapping"}),
     [](const testing::TestParamInfo<Malformed>& p) { return std::string(p.param.name); });
