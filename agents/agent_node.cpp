@@ -403,7 +403,7 @@ struct AgentNode::Impl : public fdds::DataReaderListener {
       // and never less than twice the step timeout, which the plant may spend on a dead agent.  Once
       // flying, a cut link or a partition can outlast the plant's step timeout, after which the plant
       // flies on without this UAV and takes it back when its commands resume (the agent restarts from
-      // the newest state); one that outlasts dds.rebuild_after (> step timeout) rebuilds the participant.
+      // the newest state); one that outlasts dds.rebuild_after (>= 1.5 step timeouts) rebuilds the participant.
       const double state_wait = first ? std::max(s.dds.ready_timeout, 2.0 * s.dds.step_timeout) : s.dds.rebuild_after;
       const auto state_deadline = Clock::now() + duration<double>(state_wait);
       std::optional<Clock::time_point> plant_done_at;

@@ -33,9 +33,7 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(plant_pause 118 900 plant_pause)
   # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
   set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
-  # netfaults (random loss and a link cut across hosts) passes, but is not registered until it has a
-  # longer record: see netns_test.py and the README.
-  foreach(netns_case multihost:116)
+  foreach(netns_case multihost:116 netfaults:119)
     string(REPLACE ":" ";" parts ${netns_case})
     list(GET parts 0 case)
     list(GET parts 1 domain)
