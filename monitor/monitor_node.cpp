@@ -170,6 +170,10 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
       if (later == pending.end()) break;
       if (it != pending.end() && it->second.telemetry) {
         ++partial_steps;
+        if (!partial.empty() && partial.back().second == next_record)
+          partial.back().second = next_record + 1;
+        else
+          partial.emplace_back(next_record, next_record + 1);
         ready.push_back(std::move(it->second));
         pending.erase(it);
         ++next_record;
@@ -308,10 +312,10 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
            (plant_seen->phase() == msg::PlantPhase::PLANT_FAILED || plant_seen->phase() == msg::PlantPhase::PLANT_DONE);
   }
 
-  /// [[t0, t1], ...] [s]: the steps in [t0, t1) never reached the monitor.
-  std::string gaps_json() const {
+  /// [[t0, t1], ...] [s]: the steps in [t0, t1) of `ranges` (steps [from, to)).
+  std::string ranges_json(const std::vector<std::pair<std::int64_t, std::int64_t>>& ranges) const {
     std::string j = "[";
-    for (const auto& [from, to] : gaps)
+    for (const auto& [from, to] : ranges)
       j += (j.size() > 1 ? ", [" : "[") + json_number(static_cast<double>(from) * s.t_step) + ", " +
            json_number(static_cast<double>(to) * s.t_step) + "]";
     return j + "]";
@@ -456,8 +460,9 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
                     {{"dds", "{\"transport\": \"" + s.dds.transport + "\", \"domain\": " + std::to_string(s.dds.domain) +
                                  ", \"held_commands\": " + std::to_string(held) +
                                  ", \"deadline_misses\": " + std::to_string(misses) +
-                                 ", \"gaps\": " + gaps_json() +
-                                 ", \"steps_without_diagnostics\": " + std::to_string(partial_steps) + "}"},
+                                 ", \"gaps\": " + ranges_json(gaps) +
+                                 ", \"steps_without_diagnostics\": " + std::to_string(partial_steps) +
+                                 ", \"without_diagnostics\": " + ranges_json(partial) + "}"},
                      {"faults", fault_report().to_json()}});
     const auto& norms = recorder.last_norms();
     const std::int64_t missing = recorder.summary().result().missing_steps;
@@ -486,6 +491,7 @@ struct MonitorNode::Impl : public fdds::DataReaderListener {
   std::int64_t next_record = 0;
   std::vector<std::pair<std::int64_t, std::int64_t>> gaps;  // [from, to) steps given up (main thread)
   std::uint64_t partial_steps = 0;  // steps recorded without some agent's diagnostics (main thread)
+  std::vector<std::pair<std::int64_t, std::int64_t>> partial;  // [from, to) of those steps (main thread)
   std::optional<msg::PlantStatus> plant;
   std::optional<msg::PlantStatus> plant_seen;  // main thread's copy
   Clock::time_point plant_heard{};             // the last PlantStatus arrived, guarded by mutex

@@ -444,17 +444,21 @@ def monitor_pause(bin_dir, domain):
         check(gaps[0][0] >= stopped_at - 1.0, "gap %s starts before the stop at t = %.2f s" % (gaps[0], stopped_at))
         log = open(mon.hfc_log).read()
         check("never arrived" in log, "the monitor did not say which steps it missed:\n" + log[-2000:])
-        # Every recorded row equals hfc_sim's row at the same time.
+        # Every row recorded with every agent's diagnostics equals hfc_sim's row at the same time (a step
+        # recorded without some, listed in dds.without_diagnostics, keeps that UAV's last controller fields).
+        partial = s["dds"]["without_diagnostics"]
         header, sim_rows = harness.read_csv(os.path.join(tmp, "sim", "timeseries.csv"))
         _, dds_rows = harness.read_csv(os.path.join(out, "timeseries.csv"))
         by_t = {round(r[0] * 1000): r for r in sim_rows}
         in_gap = [r for r in sim_rows if any(t0 <= r[0] < t1 for t0, t1 in gaps)]
         check(len(dds_rows) == len(sim_rows) - len(in_gap), "%d rows, expected %d - %d in the gaps" % (
             len(dds_rows), len(sim_rows), len(in_gap)))
-        worst = max(harness.row_difference(by_t[round(r[0] * 1000)], r) for r in dds_rows)
+        whole = [r for r in dds_rows if not any(t0 <= r[0] < t1 for t0, t1 in partial)]
+        worst = max(harness.row_difference(by_t[round(r[0] * 1000)], r) for r in whole)
         check(worst <= 1e-9, "recorded rows differ from hfc_sim's by %.3g" % worst)
-        print("monitor stopped at t = %.2f s for 8 s: gaps %s (%d steps) given up and named; %d rows recorded, equal "
-              "to hfc_sim's (max relative difference %.3g)" % (stopped_at, gaps, s["missing_steps"], len(dds_rows), worst))
+        print("monitor stopped at t = %.2f s for 8 s: gaps %s (%d steps) given up and named; %d rows recorded, %d "
+              "recorded without some diagnostics (%s); the others equal hfc_sim's (max relative difference %.3g)" % (
+                  stopped_at, gaps, s["missing_steps"], len(dds_rows), len(dds_rows) - len(whole), partial, worst))
 
 
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
