@@ -28,6 +28,38 @@ TEST(UavController, CommandsExactHoverOnTheReference) {
   EXPECT_EQ(c.next_step(), 1);
 }
 
+TEST(UavController, HandsTheObserverTheAppliedInputMinusGravity) {
+  // Eq (19) with Eq (6): the observer's known input is u_i - g_bar_i, u_i = [g_p T; g_a tau],
+  // g_bar_i = [0, 0, g, 0, 0, 0].
+  // Given a forward-Euler observer (v_hat(k+1) = v_hat(k) + t_step (known + w_hat(k))) started on the
+  // measured state, so that x_tilde = v_tilde = 0 and W_hat = 0 give w_hat(0) = 0, and a UAV at rest,
+  // rolled by phi = 0.1 rad, yawed by psi = 0.2 rad and 1 m off the reference in x (so T != m g and every
+  // tau_j != 0),
+  auto p = hover_params();
+  p.observer.discretisation = NeuralObserver::Discretisation::kForwardEuler;
+  UavState s;
+  s.x << 1.0, 0.0, 0.0, 0.1, 0.0, 0.2;
+  UavController c(p, s);
+  // When step 0 runs,
+  const auto out = c.step(0, s, {});
+  ASSERT_TRUE(out.valid);
+  ASSERT_EQ(out.diag.w_hat, Vec6::Zero());
+  ASSERT_GT(out.tau.cwiseAbs().minCoeff(), 1e-6);
+  ASSERT_GT(std::abs(out.thrust - p.airframe.mass * 9.81), 1e-3);
+  // Then the observer's predicted velocity is t_step (u - g_bar), with (roll 0.1, pitch 0, yaw 0.2)
+  //   g_p = [cos(phi) sin(theta) cos(psi) + sin(phi) sin(psi), cos(phi) sin(theta) sin(psi) - sin(phi) cos(psi),
+  //          cos(phi) cos(theta)] / m = [sin(0.1) sin(0.2), -sin(0.1) cos(0.2), cos(0.1)] / m,
+  //   g_a = [R / J_x, R / J_y, v / J_z] = [0.29 / 1.25, 0.29 / 1.24, 0.051 / 2.5]   (Table 2, UAV 1),
+  // and x_hat(1) = x + t_step v_hat(0) = x.
+  const double m = 2.08, T = out.thrust, dt = p.t_step;
+  Vec6 known;
+  known << T * std::sin(0.1) * std::sin(0.2) / m, -T * std::sin(0.1) * std::cos(0.2) / m,
+      T * std::cos(0.1) / m - 9.81, 0.29 / 1.25 * out.tau(0), 0.29 / 1.24 * out.tau(1), 0.051 / 2.5 * out.tau(2);
+  const UavState predicted = c.predicted_state();
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(predicted.v(i), dt * known(i), 1e-15) << "v_hat(" << i << ")";
+  EXPECT_LT((predicted.x - s.x).norm(), 1e-15);
+}
+
 TEST(UavController, PublishesTheVirtualErrorForTheNextStep) {
   UavController::Params p;  // paper reference for UAV 1: x^d(0) = [3, 0, 0.5]
   UavState s;
