@@ -32,15 +32,33 @@ TEST(VirtualAgent, ComputesEqs14To18ByHand) {
   EXPECT_EQ(out.u_bar.tail<2>(), Eigen::Vector2d::Zero());
 }
 
-TEST(VirtualAgent, UsesTheSlopeOfEq17OnDeltaV) {
-  // Given e_x beyond tau_e, the delta_bar_v term is weighted by S_bar_d = exp((tau - e)/psi).
-  VirtualAgent::Params p;
-  const VirtualAgent va(p, 1.0, Vec3(0.6, 0, 0), Vec3(0.02, 0, 0));
-  const auto out = va.control(still_reference(), {});
-  const double e = 0.6, slope = std::exp((0.5 - e) / 0.05);
-  const double s_bar = 0.02 + 2.0 * (0.5 + 0.05 * (1.0 - std::exp((0.5 - e) / 0.05)));
-  EXPECT_NEAR(out.s_bar(0), s_bar, 1e-15);
-  EXPECT_NEAR(out.u_nom(0), -1.0 * s_bar - 2.0 * slope * 0.02 - 1.5 * 0.6, 1e-15);
+TEST(VirtualAgent, UsesTheSlopeOfEq17AtEBarXOnDeltaBarV) {
+  // The nominal law's term is lambda_bar diag(S_bar_d(e_bar_x)) delta_bar_v: the slope is taken at the
+  // local formation error e_bar_x and multiplies the agent's own delta_bar_v.  Pick a pinning b_i = 0.5 and
+  // one neighbour (a_ij = 1) so that e_bar_x != delta_bar_x (they even sit on different branches of Eq (16))
+  // and e_bar_v != delta_bar_v.  Defaults: tau_e = 0.5, psi_e = 0.05, c = 1, lambda = 2, k = 1.5.
+  //   own delta_bar_x = (0.4, -0.3, 0), delta_bar_v = (0.02, -0.04, 0); neighbour (-0.05, 0.3, 0), (0.1, 0.02, 0).
+  //   Eq (14): e_bar = (1 + 0.5) own - neighbour:  e_bar_x = (0.65, -0.75, 0),  e_bar_v = (-0.07, -0.08, 0).
+  //   x: S_bar = 0.5 + 0.05 (1 - e^-3) = 0.55 - 0.05 e^-3,   S_bar_d = e^-3   (|delta_bar_x| < tau_e: slope 1)
+  //      s_bar = -0.07 + 2 S_bar = 1.03 - 0.1 e^-3
+  //      u_nom = -s_bar - 2 e^-3 (0.02) - 1.5 (0.4) = -1.63 + 0.06 e^-3
+  //   y: S_bar = 0.05 (e^-5 - 1) - 0.5 = -0.55 + 0.05 e^-5,  S_bar_d = e^-5
+  //      s_bar = -0.08 + 2 S_bar = -1.18 + 0.1 e^-5
+  //      u_nom = -s_bar - 2 e^-5 (-0.04) - 1.5 (-0.3) = 1.63 - 0.02 e^-5
+  // With the slope on e_bar_v instead, u_nom_x = -1.63 + 0.24 e^-3; with the slope at delta_bar_x,
+  // u_nom_x = -1.67 + 0.1 e^-3; with k_bar e_bar_x, u_nom_x = -2.005 + 0.06 e^-3.
+  const VirtualAgent va(VirtualAgent::Params{}, 0.5, Vec3(0.4, -0.3, 0), Vec3(0.02, -0.04, 0));
+  const std::vector<NeighbourError> n{{1.0, {Vec3(-0.05, 0.3, 0), Vec3(0.1, 0.02, 0)}}};
+  const auto out = va.control(still_reference(), n);
+  EXPECT_NEAR(out.e_x(0), 0.65, 1e-15);
+  EXPECT_NEAR(out.e_x(1), -0.75, 1e-15);
+  EXPECT_NEAR(out.e_v(0), -0.07, 1e-15);
+  EXPECT_NEAR(out.e_v(1), -0.08, 1e-15);
+  EXPECT_NEAR(out.s_bar(0), 1.03 - 0.1 * std::exp(-3.0), 1e-14);
+  EXPECT_NEAR(out.s_bar(1), -1.18 + 0.1 * std::exp(-5.0), 1e-14);
+  EXPECT_NEAR(out.u_nom(0), -1.63 + 0.06 * std::exp(-3.0), 1e-14);
+  EXPECT_NEAR(out.u_nom(1), 1.63 - 0.02 * std::exp(-5.0), 1e-14);
+  EXPECT_NEAR(out.u_nom(2), 0.0, 1e-15);
 }
 
 TEST(VirtualAgent, SaturatesInputAtUMax) {
