@@ -1,7 +1,9 @@
-# Dropout demo: the same swarm on config/faults/mixed.yaml (every injected fault kind, seeded).
-#   docker compose -f docker/docker-compose.yml -f docker/docker-compose.dropout.yml up
+# The dropout demo under compose: the same swarm on config/dropout_demo.yaml (every kind of communication
+# fault, one after another, seeded; as scripts/dropout_demo).
+#   scripts/compose_demo --dropout
+#   docker-compose -f docker/docker-compose.yml -f docker/docker-compose.dropout.yml up -d
 x-dropout: &dropout
-  HFC_CONFIG: /etc/hfc/faults/mixed.yaml
+  HFC_CONFIG: ${HFC_CONFIG:-/etc/hfc/dropout_demo.yaml}
 services:
   discovery: {environment: *dropout}
   plant: {environment: *dropout}

@@ -39,6 +39,12 @@
              16 kB sample left as one UDP datagram of 12 IP fragments; across a lossy link (namespaces,
              containers) one lost fragment lost it all, and 10 % loss lost 72 % of the batches. -->
         <maxMessageSize>1400</maxMessageSize>
+        <!-- 2 MiB socket buffers (the kernel's default is 208 kB; net.core.rmem_max caps what is granted).
+             The record stream arrives in bursts of about 20 DATA_FRAGs per batch; across a bridge (containers,
+             namespaces) a monitor behind a 208 kB receive buffer dropped about 330 datagrams in 20 s, each
+             one a repair and a batch late, until its stream fell behind (docs/docker.md). -->
+        <sendBufferSize>2097152</sendBufferSize>
+        <receiveBufferSize>2097152</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>

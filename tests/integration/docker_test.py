@@ -1,5 +1,5 @@
-"""Validates docker/ without a Docker engine (none runs on CI): `docker-compose config` accepts the compose
-files, and the services agree with config/paper.yaml (one agent per UAV id, the same domain, transport udp,
+"""Validates docker/ without a Docker engine (docker_engine_test.py runs it in one): `docker-compose config`
+accepts the compose files, and the services agree with config/paper.yaml (one agent per UAV id, the same domain, transport udp,
 profiles that exist in config/dds/hfc_profiles.xml, unique addresses, and every service a client of the
 discovery server service, which listens on its own address).
 Run with /usr/bin/python3 (python3-yaml comes with Debian's docker-compose)."""
@@ -88,15 +88,24 @@ def main():
         path = svc["environment"]["HFC_CONFIG"]
         if not path.startswith("/etc/hfc/") or not os.path.isfile(os.path.join(SOURCE, "config", path[len("/etc/hfc/"):])):
             fail("dropout %s: HFC_CONFIG %s is not a file in config/" % (name, path))
+    if cfg["networks"]["swarm"].get("internal") is not True:
+        fail("the swarm network is not internal: true (DDS traffic must have no route out)")
+    for name, svc in services.items():
+        if name != "discovery" and (svc.get("depends_on") or {}).get("discovery", {}).get("condition") != "service_healthy":
+            fail("%s does not wait for the discovery service to be healthy" % name)
+    if "healthcheck" not in services["discovery"]:
+        fail("the discovery service has no healthcheck (the launcher writes no heartbeat)")
     dockerfile = open(os.path.join(SOURCE, "docker", "Dockerfile")).read()
     stages = re.findall(r"^FROM (\S+)", dockerfile, re.M)
-    if stages != ["debian:bookworm-slim", "debian:bookworm-slim"]:
-        fail("Dockerfile stages %s, expected two on debian:bookworm-slim" % stages)
-    for needle in ("scripts/setup", "USER hfc", "HEALTHCHECK", "COPY --from=build", "fast-discovery-server"):
+    if stages != ["debian:bookworm-slim"]:
+        fail("Dockerfile stages %s, expected one on debian:bookworm-slim" % stages)
+    for needle in ("COPY stage/ /", "packages.txt", "USER hfc", "HEALTHCHECK", "hfc_health", "HFC_HEALTH_FILE"):
         if needle not in dockerfile:
             fail("Dockerfile lacks %s" % needle)
+    if "kill -0" in dockerfile:
+        fail("Dockerfile's healthcheck is kill -0 (true while PID 1 exists)")
     print("compose: %d services agree with config/paper.yaml (UAVs %s, domain %d, udp, discovery server %s); dropout "
-          "override valid; Dockerfile two-stage, non-root, healthcheck" % (len(services), ids, domain, servers))
+          "override valid; internal network; Dockerfile from the install tree, non-root, heartbeat healthcheck" % (len(services), ids, domain, servers))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,284 @@
+"""The compose demo in a real Docker engine (docs/docker.md), from this build's programs: run with /usr/bin/python3,
+as root.  Usage: docker_engine_test.py BUILD_DIR
+
+  engine    scripts/docker_engine start (installs docker.io from Debian and starts dockerd where none answers),
+            base (debian:bookworm-slim, made with debootstrap where no registry has it), image (hfc:latest from
+            BUILD_DIR's `cmake --install`); prints the image's size and the setup's wall time
+  flight    the swarm under docker-compose (docker/docker-compose.yml, internal network) for 20 s: every node
+            container exits 0 and was healthy, the monitor's timeseries.csv equals hfc_sim's with difference 0,
+            and its summary.json agrees; prints the monitor container's dropped UDP datagrams
+  dropout   the dropout override (docker/docker-compose.dropout.yml) on a 20 s cut of the dropout demo: the
+            record equals hfc_sim's, and every fault count equals hfc_sim's with the same seed
+  restart   agent 3's process frozen (SIGSTOP) at t = 4 s: its container turns unhealthy; then `docker kill`,
+            and `docker start` at t = 8 s: it rejoins, and the formation re-converges by the end (40 s)
+Every container, network and volume a case creates is removed (checked), also when it fails; the dockerd it
+started is stopped.  Where no engine can be had (not root and none answering) it exits 77 (ctest: skipped).
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "dds"))
+import harness  # noqa: E402
+from harness import check, Fail  # noqa: E402
+
+SOURCE = harness.SOURCE
+ENGINE = os.path.join(SOURCE, "scripts", "docker_engine")
+COMPOSE = os.path.join(SOURCE, "docker", "docker-compose.yml")
+DROPOUT = os.path.join(SOURCE, "docker", "docker-compose.dropout.yml")
+IMAGE_UID = 10001
+SKIP = 77
+NODES = ["plant", "monitor"] + ["agent%d" % i for i in range(1, 7)]
+
+# The scenarios of the cases, under the mounted config directory (ci/ beside the shipped files).
+SHORT = "extends: ../paper.yaml\nname: compose-20s\nsimulation: {duration: 20.0, bound_window: 5.0}\n"
+DROPOUT_CUT = """extends: ../dropout_demo.yaml
+name: compose-dropout-20s
+simulation: {duration: 20.0, bound_window: 5.0}
+faults:
+  seed: 21
+  stale_after: 0.5
+  command_timeout: 0.5
+  resync_after: 1.0
+  edges:
+    - {edge: all, drop: 0.02}
+    - {edge: "5->6", p_good_bad: 0.002, p_bad_good: 0.01}
+    - {edge: "2->3", blackouts: [[8.0, 11.0]]}
+  uavs:
+    - {uav: 4, command: {blackouts: [[12.0, 13.5]]}}
+    - {uav: 1, state: {blackouts: [[15.0, 16.5]]}}
+"""
+RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: 40.0, bound_window: 10.0}\n"
+           "dds: {step_timeout: 2.0}\n")
+
+
+def run(*cmd, timeout=900, check_rc=True, env=None):
+    p = subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout, env=env)
+    if check_rc and p.returncode != 0:
+        raise Fail("%s failed (%d):\n%s%s" % (" ".join(cmd), p.returncode, p.stdout[-2000:], p.stderr[-3000:]))
+    return p
+
+
+class Swarm:
+    """One docker-compose project: up on enter, down (containers, networks, volumes) on exit, checked."""
+
+    def __init__(self, tmp, name, scenario, files=(COMPOSE,)):
+        self.project = "hfcci%d%s" % (os.getpid(), name)
+        self.files = list(files)
+        self.runs = os.path.join(tmp, name)
+        os.makedirs(self.runs)
+        os.chown(self.runs, IMAGE_UID, IMAGE_UID)
+        self.env = dict(os.environ, HFC_CONFIG="/etc/hfc/ci/" + scenario, HFC_CONFIG_DIR=os.path.join(tmp, "config"),
+                        HFC_RUNS=self.runs, HFC_UID=str(IMAGE_UID), HFC_GID=str(IMAGE_UID))
+
+    def compose(self, *args, timeout=300, check_rc=True):
+        cmd = ["docker-compose", "-p", self.project] + sum([["-f", f] for f in self.files], []) + list(args)
+        return run(*cmd, timeout=timeout, check_rc=check_rc, env=self.env)
+
+    def container(self, service):
+        return "%s_%s_1" % (self.project, service)
+
+    def __enter__(self):
+        self.compose("up", "-d", "--no-build")
+        return self
+
+    def __exit__(self, *exc):
+        if exc[0] is not None:
+            print("--- monitor log ---\n" + self.logs("monitor")[-3000:])
+            print("--- plant log ---\n" + self.logs("plant")[-2000:])
+        self.compose("down", "--volumes", "--remove-orphans", "--timeout", "5", check_rc=False)
+        label = "label=com.docker.compose.project=" + self.project
+        left = [run("docker", kind, "ls", "-q", "--filter", label).stdout.split() for kind in ("network", "volume")]
+        left.append(run("docker", "ps", "-aq", "--filter", label).stdout.split())
+        if any(left) and exc[0] is None:
+            raise Fail("compose down left networks %s, volumes %s, containers %s" % tuple(left))
+
+    def logs(self, service):
+        return run("docker", "logs", self.container(service), check_rc=False).stdout + \
+            run("docker", "logs", self.container(service), check_rc=False).stderr
+
+    def state(self, service, field):
+        fmt = " ".join("{{%s}}" % f for f in field.split())
+        return run("docker", "inspect", "-f", fmt, self.container(service), check_rc=False).stdout.strip()
+
+    def wait_monitor(self, timeout, watch=None):
+        """Polls until the monitor's container exits; records each node's health seen meanwhile."""
+        seen = {s: set() for s in NODES}
+        end = time.time() + timeout
+        while time.time() < end:
+            for s in NODES:
+                # Only while it runs: the engine marks a container unhealthy once it has exited.
+                status, health = self.state(s, ".State.Status .State.Health.Status").split()
+                if status == "running":
+                    seen[s].add(health)
+            if watch:
+                watch()
+            if self.state("monitor", ".State.Status") == "exited":
+                return seen
+            time.sleep(1.0)
+        raise Fail("the monitor's container did not exit within %d s; it logged:\n%s" % (timeout, self.logs("monitor")[-3000:]))
+
+    def exit_codes(self):
+        return {s: self.state(s, ".State.ExitCode") for s in NODES}
+
+    def udp_drops(self, service):
+        """RcvbufErrors of the container's network namespace (/proc/net/snmp), or None once it has exited."""
+        p = run("docker", "exec", self.container(service), "cat", "/proc/net/snmp", check_rc=False)
+        lines = [l.split() for l in p.stdout.splitlines() if l.startswith("Udp:")]
+        if len(lines) < 2:
+            return None
+        return int(dict(zip(lines[0], lines[1]))["RcvbufErrors"])
+
+
+def sim_reference(bin_dir, tmp, scenario):
+    out = os.path.join(tmp, "sim-" + scenario.split(".")[0])
+    run(os.path.join(bin_dir, "hfc_sim"), "--config", os.path.join(tmp, "config", "ci", scenario), "--out", out)
+    return out
+
+
+def flight(tmp, bin_dir):
+    with Swarm(tmp, "flight", "short.yaml") as swarm:
+        drops = []
+        seen = swarm.wait_monitor(600, watch=lambda: drops.append(swarm.udp_drops("monitor")))
+        codes = swarm.exit_codes()
+        check(all(c == "0" for c in codes.values()), "exit codes %s; monitor:\n%s" % (codes, swarm.logs("monitor")[-3000:]))
+        check(all("healthy" in seen[s] for s in NODES), "health seen while flying: %s" % seen)
+        check(not any("unhealthy" in seen[s] for s in NODES), "a container turned unhealthy in a clean flight: %s" % seen)
+        drops = [d for d in drops if d is not None]
+    worst, rows = harness.compare_runs(sim_reference(bin_dir, tmp, "short.yaml"), swarm.runs, tol=0.0)
+    s = json.load(open(os.path.join(swarm.runs, "summary.json")))
+    check(s["completed"] and s["steps"] == 20000, "summary: completed %s, steps %s" % (s["completed"], s["steps"]))
+    print("flight: 20 s under compose, %d rows equal hfc_sim's (difference %g); monitor dropped %s UDP datagrams "
+          "(RcvbufErrors)" % (rows, worst, drops[-1] if drops else "?"))
+
+
+def dropout(tmp, bin_dir):
+    with Swarm(tmp, "dropout", "dropout.yaml", files=(COMPOSE, DROPOUT)) as swarm:
+        swarm.wait_monitor(600)
+        codes = swarm.exit_codes()
+        check(all(c == "0" for c in codes.values()), "exit codes %s; monitor:\n%s" % (codes, swarm.logs("monitor")[-3000:]))
+    sim = sim_reference(bin_dir, tmp, "dropout.yaml")
+    worst, rows = harness.compare_runs(sim, swarm.runs, tol=0.0)
+    a = json.load(open(os.path.join(sim, "summary.json")))["faults"]
+    b = json.load(open(os.path.join(swarm.runs, "summary.json")))["faults"]
+    check(a == b, "fault counts differ:\nhfc_sim %s\ncompose %s" % (json.dumps(a, sort_keys=True), json.dumps(b, sort_keys=True)))
+    # Every kind of fault of the cut happened (so "equal" compares something): loss, bursts, an edge blackout,
+    # a held command and the failsafe, a state blackout flown on the observer's prediction.
+    e, c, st = a["edges"], a["command"], a["state"]
+    seen = {"iid loss": sum(x["dropped_iid"] for x in e.values()), "burst 5->6": e["5->6"]["dropped_burst"],
+            "blackout 2->3": e["2->3"]["dropped_blackout"], "held 4": c["4"]["held"], "failsafe 4": c["4"]["failsafe"],
+            "predicted 1": st["1"]["predicted_steps"], "resyncs 1": st["1"]["resyncs"]}
+    check(all(v > 0 for v in seen.values()), "a fault of the cut never happened: %s" % seen)
+    print("dropout: %d rows equal hfc_sim's (difference %g); every fault count equals hfc_sim's: %s" % (
+        rows, worst, ", ".join("%s %d" % kv for kv in seen.items())))
+
+
+def sim_time_of(swarm):
+    t = -1.0
+    for m in re.finditer(r"t +([0-9.]+) /", swarm.logs("monitor")):
+        t = float(m.group(1))
+    return t
+
+
+def restart(tmp, bin_dir):
+    with Swarm(tmp, "restart", "restart.yaml") as swarm:
+        def wait_t(t, timeout=300):
+            end = time.time() + timeout
+            while sim_time_of(swarm) < t:
+                check(time.time() < end, "simulated time %.1f s never reached %.1f s" % (sim_time_of(swarm), t))
+                check(swarm.state("monitor", ".State.Status") == "running", "the monitor exited:\n" +
+                      swarm.logs("monitor")[-3000:])
+                time.sleep(0.2)
+        agent = swarm.container("agent3")
+        wait_t(4.0)
+        check(swarm.state("agent3", ".State.Health.Status") == "healthy", "agent3 is not healthy while flying")
+        pid = swarm.state("agent3", ".State.Pid")
+        os.kill(int(pid), 19)  # SIGSTOP: the process is stuck, its heartbeat stops
+        stopped = time.time()
+        while swarm.state("agent3", ".State.Health.Status") != "unhealthy":
+            check(time.time() - stopped < 40, "agent3, stopped, still reports %s after 40 s" %
+                  swarm.state("agent3", ".State.Health.Status"))
+            time.sleep(0.5)
+        unhealthy_after = time.time() - stopped
+        run("docker", "kill", agent)
+        killed_at = sim_time_of(swarm)
+        wait_t(8.0)
+        run("docker", "start", agent)
+        restarted_at = sim_time_of(swarm)
+        swarm.wait_monitor(900)
+        codes = swarm.exit_codes()
+        again = swarm.logs("agent3")
+        check(codes["monitor"] == "0" and codes["plant"] == "0" and codes["agent3"] == "0",
+              "exit codes %s; agent3:\n%s" % (codes, again[-2000:]))
+        m = re.search(r"rejoined at step (\d+)", again)
+        check(m, "the restarted agent did not rejoin:\n" + again[-2000:])
+    s = json.load(open(os.path.join(swarm.runs, "summary.json")))
+    check(s["completed"] and s["steps"] == 40000 and not s["diverged"], "steps %s, diverged %s" % (s["steps"], s["diverged"]))
+    c = s["faults"]["command"]["3"]
+    check(c["held"] + c["failsafe"] > 0, "the plant never held UAV 3: %s" % c)
+    final = s["bounds"]["formation_error"]
+    check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+    print("restart: agent3 stopped at t = 4 s, unhealthy %.1f s later; killed at t = %.1f s, started again at "
+          "t = %.1f s, rejoined at step %s; UAV 3 held %d and failsafe %d steps; formation error bound over the "
+          "last %g s %.3g m" % (unhealthy_after, killed_at, restarted_at, m.group(1), c["held"], c["failsafe"],
+                                s["bound_window_s"], final))
+
+
+def main():
+    if len(sys.argv) != 2:
+        print(__doc__)
+        return 2
+    build = os.path.abspath(sys.argv[1])
+    bin_dir = os.path.join(build, "bin")
+    t0 = time.time()
+    p = subprocess.run([ENGINE, "start"], capture_output=True, text=True)
+    sys.stderr.write(p.stderr)
+    if p.returncode == SKIP:
+        print("SKIP: no Docker engine can be had here: " + p.stderr.strip())
+        return SKIP
+    if p.returncode != 0:
+        print("FAIL: scripts/docker_engine start exited %d" % p.returncode)
+        return 1
+    dockerd = p.stdout.split()[-1]
+    code = 1
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            os.chmod(tmp, 0o755)
+            shutil.copytree(os.path.join(SOURCE, "config"), os.path.join(tmp, "config"))
+            os.makedirs(os.path.join(tmp, "config", "ci"))
+            for name, body in (("short.yaml", SHORT), ("dropout.yaml", DROPOUT_CUT), ("restart.yaml", RESTART)):
+                with open(os.path.join(tmp, "config", "ci", name), "w") as f:
+                    f.write(body)
+            try:
+                run(ENGINE, "base", timeout=900)
+                run(ENGINE, "image", build, timeout=900)
+                size = int(run("docker", "image", "inspect", "-f", "{{.Size}}", "hfc:latest").stdout)
+            except Fail as e:
+                print("FAIL: %s" % e)
+                return 1
+            print("engine: dockerd %s, base and image ready in %.0f s; hfc:latest is %.0f MB" % (
+                "started" if dockerd != "-" else "already running", time.time() - t0, size / 1e6))
+            cases = [flight, dropout, restart]
+            chosen = os.environ.get("HFC_DOCKER_CASES")
+            if chosen:
+                cases = [c for c in cases if c.__name__ in chosen.split(",")]
+            code = 0
+            for case in cases:
+                t = time.time()
+                code = harness.run_test(case, tmp, bin_dir)
+                print("%s: %.0f s" % (case.__name__, time.time() - t))
+                if code:
+                    break
+    finally:
+        subprocess.run([ENGINE, "stop", dockerd])
+    print("docker_engine: %s in %.0f s wall" % ("passed" if code == 0 else "FAILED", time.time() - t0))
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())
