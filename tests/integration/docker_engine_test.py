@@ -9,8 +9,10 @@ as root.  Usage: docker_engine_test.py BUILD_DIR
             and its summary.json agrees; prints the monitor container's dropped UDP datagrams
   dropout   the dropout override (docker/docker-compose.dropout.yml) on a 20 s cut of the dropout demo: the
             record equals hfc_sim's, and every fault count equals hfc_sim's with the same seed
-  restart   agent 3's process frozen (SIGSTOP) at t = 4 s: its container turns unhealthy; then `docker kill`,
-            and `docker start` at t = 8 s: it rejoins, and the formation re-converges by the end (40 s)
+  restart   100 s: agent 3's container killed (`docker kill`) at t = 20 s and started again (`docker start`) 5 s
+            later: it rejoins, the formation re-converges by the end, and every row before the kill equals
+            hfc_sim's.  Then the monitor's process frozen (SIGSTOP) until its container turns unhealthy, and
+            resumed: healthy again, the steps it missed named as a gap
 Every container, network and volume a case creates is removed (checked), also when it fails; the dockerd it
 started is stopped.  Where no engine can be had (not root and none answering) it exits 77 (ctest: skipped).
 """
@@ -18,6 +20,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -53,7 +56,8 @@ faults:
     - {uav: 4, command: {blackouts: [[12.0, 13.5]]}}
     - {uav: 1, state: {blackouts: [[15.0, 16.5]]}}
 """
-RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: 40.0, bound_window: 10.0}\n"
+# The paper's formation settles at about 55 s (hfc_sim): a restart at 25-30 s is settled again by 100 s.
+RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: 100.0, bound_window: 10.0}\n"
            "dds: {step_timeout: 2.0}\n")
 
 
@@ -185,7 +189,28 @@ def sim_time_of(swarm):
     return t
 
 
+def freeze_monitor(swarm):
+    """SIGSTOP the monitor's process until its container reports unhealthy, then SIGCONT; returns the simulated
+    time of the stop and the seconds it took to turn unhealthy."""
+    pid = int(swarm.state("monitor", ".State.Pid"))
+    check(swarm.state("monitor", ".State.Health.Status") == "healthy", "the monitor is not healthy while flying")
+    os.kill(pid, signal.SIGSTOP)
+    stopped_at, stopped = sim_time_of(swarm), time.time()
+    try:
+        while swarm.state("monitor", ".State.Health.Status") != "unhealthy":
+            check(time.time() - stopped < 60, "the frozen monitor still reports %s after 60 s" %
+                  swarm.state("monitor", ".State.Health.Status"))
+            time.sleep(0.5)
+    finally:
+        os.kill(pid, signal.SIGCONT)
+    return stopped_at, time.time() - stopped
+
+
 def restart(tmp, bin_dir):
+    """One 100 s flight, two failures.  Agent 3's container killed at t = 20 s and started again 5 s later: it
+    rejoins, and the formation re-converges by the end.  Then the monitor's process frozen: its container turns
+    unhealthy; resumed, it turns healthy again, names the steps it missed and records on.  Every row recorded
+    before the kill equals hfc_sim's."""
     with Swarm(tmp, "restart", "restart.yaml") as swarm:
         def wait_t(t, timeout=300):
             end = time.time() + timeout
@@ -195,21 +220,20 @@ def restart(tmp, bin_dir):
                       swarm.logs("monitor")[-3000:])
                 time.sleep(0.2)
         agent = swarm.container("agent3")
-        wait_t(4.0)
-        check(swarm.state("agent3", ".State.Health.Status") == "healthy", "agent3 is not healthy while flying")
-        pid = swarm.state("agent3", ".State.Pid")
-        os.kill(int(pid), 19)  # SIGSTOP: the process is stuck, its heartbeat stops
-        stopped = time.time()
-        while swarm.state("agent3", ".State.Health.Status") != "unhealthy":
-            check(time.time() - stopped < 40, "agent3, stopped, still reports %s after 40 s" %
-                  swarm.state("agent3", ".State.Health.Status"))
-            time.sleep(0.5)
-        unhealthy_after = time.time() - stopped
+        wait_t(20.0)
         run("docker", "kill", agent)
         killed_at = sim_time_of(swarm)
-        wait_t(8.0)
+        wait_t(killed_at + 5.0)
         run("docker", "start", agent)
         restarted_at = sim_time_of(swarm)
+        wait_t(restarted_at + 3.0)
+        frozen_at, unhealthy_after = freeze_monitor(swarm)
+        resumed = time.time()
+        while swarm.state("monitor", ".State.Health.Status") != "healthy":
+            check(time.time() - resumed < 60, "the resumed monitor did not turn healthy again within 60 s:\n" +
+                  swarm.logs("monitor")[-2000:])
+            time.sleep(0.5)
+        healthy_after = time.time() - resumed
         swarm.wait_monitor(900)
         codes = swarm.exit_codes()
         again = swarm.logs("agent3")
@@ -217,16 +241,34 @@ def restart(tmp, bin_dir):
               "exit codes %s; agent3:\n%s" % (codes, again[-2000:]))
         m = re.search(r"rejoined at step (\d+)", again)
         check(m, "the restarted agent did not rejoin:\n" + again[-2000:])
+        plant_log = swarm.logs("plant")
     s = json.load(open(os.path.join(swarm.runs, "summary.json")))
-    check(s["completed"] and s["steps"] == 40000 and not s["diverged"], "steps %s, diverged %s" % (s["steps"], s["diverged"]))
+    gaps, partial = s["dds"]["gaps"], s["dds"]["without_diagnostics"]
+    check(s["missing_steps"] > 0 and gaps and gaps[0][0] >= frozen_at - 1.0,
+          "no gap recorded after the freeze at t = %.1f s: missing_steps %s, gaps %s" % (frozen_at, s["missing_steps"], gaps))
+    check(s["steps"] + s["missing_steps"] == 100000 and not s["diverged"], "steps %s + missing %s, diverged %s" % (
+        s["steps"], s["missing_steps"], s["diverged"]))
+    header, rows = harness.read_csv(os.path.join(swarm.runs, "timeseries.csv"))
+    _, sim_rows = harness.read_csv(os.path.join(sim_reference(bin_dir, tmp, "restart.yaml"), "timeseries.csv"))
+    by_t = {round(r[0] * 1000): r for r in sim_rows}
+    before = [r for r in rows if r[0] < killed_at - 1.0 and not any(t0 <= r[0] < t1 for t0, t1 in gaps + partial)]
+    check(len(before) > 500, "only %d rows before the kill at t = %.1f s" % (len(before), killed_at))
+    worst = max(harness.row_difference(by_t[round(r[0] * 1000)], r) for r in before)
+    check(worst == 0.0, "rows before the kill differ from hfc_sim's by %.3g" % worst)
     c = s["faults"]["command"]["3"]
-    check(c["held"] + c["failsafe"] > 0, "the plant never held UAV 3: %s" % c)
+    check(c["held"] + c["failsafe"] > 0, "the plant never held UAV 3: %s (killed at t = %.1f s, started at t = %.1f s); "
+          "the plant logged:\n%s" % (c, killed_at, restarted_at, plant_log[-3000:]))
     final = s["bounds"]["formation_error"]
-    check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
-    print("restart: agent3 stopped at t = 4 s, unhealthy %.1f s later; killed at t = %.1f s, started again at "
-          "t = %.1f s, rejoined at step %s; UAV 3 held %d and failsafe %d steps; formation error bound over the "
-          "last %g s %.3g m" % (unhealthy_after, killed_at, restarted_at, m.group(1), c["held"], c["failsafe"],
-                                s["bound_window_s"], final))
+    j = header.index("formation_error")
+    trace = ", ".join("%g s %.3g m" % (r[0], r[j]) for r in rows[::500])
+    check(final < 0.05, "formation error bound over the last %s s: %.3g m (killed at t = %.1f s, started at t = %.1f s; "
+          "formation error %s)" % (s["bound_window_s"], final, killed_at, restarted_at, trace))
+    print("restart: agent3 killed at t = %.1f s, started again at t = %.1f s, rejoined at step %s; UAV 3 held %d and "
+          "failsafe %d steps; %d rows before the kill equal hfc_sim's (difference %g); formation error bound over "
+          "the last %g s %.3g m; monitor frozen at t = %.1f s, unhealthy %.1f s later, healthy %.1f s after its "
+          "resumption, gaps %s named" % (killed_at, restarted_at, m.group(1), c["held"], c["failsafe"], len(before),
+                                          worst, s["bound_window_s"], final, frozen_at, unhealthy_after, healthy_after,
+                                          gaps))
 
 
 def main():
