@@ -4,6 +4,8 @@
 # (stage/ and packages.txt), so the image runs exactly the programs the tests ran.
 #   scripts/docker_engine image          (builds hfc:latest; scripts/compose_demo does it for you)
 FROM debian:bookworm-slim
+# scripts/docker_engine prunes the images this label marks once a newer hfc:latest replaces them.
+LABEL org.hfc.image=runtime
 ENV DEBIAN_FRONTEND=noninteractive
 # The library packages first: this layer stays cached while packages.txt does not change.
 COPY packages.txt /tmp/packages.txt

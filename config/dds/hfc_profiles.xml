@@ -40,9 +40,9 @@
              containers) one lost fragment lost it all, and 10 % loss lost 72 % of the batches. -->
         <maxMessageSize>1400</maxMessageSize>
         <!-- 2 MiB socket buffers (the kernel's default is 208 kB; net.core.rmem_max caps what is granted).
-             The record stream arrives in bursts of about 20 DATA_FRAGs per batch; across a bridge (containers,
-             namespaces) a monitor behind a 208 kB receive buffer dropped about 330 datagrams in 20 s, each
-             one a repair and a batch late, until its stream fell behind (docs/docker.md). -->
+             The record stream arrives in bursts of DATA_FRAGs; across a bridge the monitor's container dropped
+             204 datagrams (RcvbufErrors) in a 20 s compose flight behind the default buffer, each one a repair,
+             and 0 behind 2 MiB (tests/integration/docker_engine_test.py, docs/docker.md). -->
         <sendBufferSize>2097152</sendBufferSize>
         <receiveBufferSize>2097152</receiveBufferSize>
         <interfaceWhiteList>

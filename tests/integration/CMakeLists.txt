@@ -59,9 +59,17 @@ if(HFC_BUILD_DDS)
   hfc_program(hfc_hostile)
 endif()
 
-# docker/: compose files accepted by docker-compose and consistent with config/paper.yaml (no engine on CI).
+# docker/: compose files accepted by docker-compose and consistent with config/paper.yaml (no engine needed).
 add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.py)
 set_tests_properties(docker_compose PROPERTIES LABELS "integration;fast" TIMEOUT 120)
+# The compose demo in a real Docker engine (docs/docker.md): engine, base image, the image from this build,
+# three flights under compose compared with hfc_sim.  Installs docker.io and starts dockerd as root where none
+# answers; skipped (77) where no engine can be had.  Serial: it starts a daemon and 9 containers.
+if(HFC_BUILD_DDS)
+  add_test(NAME docker_engine COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_engine_test.py ${PROJECT_BINARY_DIR})
+  set_tests_properties(docker_engine PROPERTIES LABELS "integration;docker" TIMEOUT 2400 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
+endif()
 
 # tools/ (docs/tools.md): hfc_topic against a running swarm on its own domain, hfc_sweep on a 3 x 2 grid.
 if(HFC_BUILD_DDS)

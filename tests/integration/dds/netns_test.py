@@ -6,9 +6,10 @@ Each test creates its namespaces, veths and bridge itself, with addresses only o
 cannot be created (not root, no `ip netns`), it prints why and exits 77, which ctest reports as skipped.
 
   multihost   the discovery server on one host, plant + monitor on another, agents 1-3 and 4-6 on two more:
-              the 20 s lockstep run equals hfc_sim's to 1e-9.  Then a second run kills the server with
-              SIGKILL at t = 5 s: matched participants keep talking (the server only brokers discovery),
-              the run completes, and it is still exact.
+              the 20 s lockstep run equals hfc_sim's to 1e-9.  A second run puts the monitor on a host of its
+              own (as in docker compose: its record stream crosses the bridge): still exact.  A third kills the
+              server with SIGKILL at t = 5 s: matched participants keep talking (the server only brokers
+              discovery), the run completes, and it is still exact.
   netloss     10 % random loss (nftables numgen) on the agents-1-3 host's egress for 20 s of a 40 s flight: the
               protocol repairs every lost sample, so the run still equals hfc_sim's exactly; prints the step
               rate during the loss against the rate before it
@@ -111,15 +112,21 @@ def namespaces_usable():
 
 
 class Swarm:
-    """plant + monitor, and agents 1-3 / 4-6, each launched in its host; with a discovery server, the
-    server in a fourth host (hfc_launch --discovery-server --only server), else simple discovery over
+    """plant + monitor, and agents 1-3 / 4-6, each launched in its host; with monitor_apart, the monitor in a
+    host of its own (its record stream crosses the bridge, as between containers).  With a discovery server,
+    the server in a host of its own (hfc_launch --discovery-server --only server), else simple discovery over
     unicast peers on the veth addresses."""
 
     HOSTS = ["plant", "agents_a", "agents_b"]
-    DS_HOSTS = ["ds"] + HOSTS
+    DS_HOSTS = ["ds", "monitor"] + HOSTS
 
-    def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True, server=True):
+    def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True, server=True,
+                 monitor_apart=False):
         self.hosts, self.procs, self.tmp, self.server = hosts, procs, tmp, server
+        self.monitor_host = "monitor" if monitor_apart else "plant"
+        layout = [("plant", "plant"), ("monitor", "monitor")] if monitor_apart else [("plant", "plant,monitor")]
+        layout += [("agents_a", "1,2,3"), ("agents_b", "4,5,6")]
+        peers = self.HOSTS + (["monitor"] if monitor_apart else [])
         launch = os.path.join(bin_dir, "hfc_launch")
         common = ["--config", config, "--transport", "udp", "--domain", str(domain)]
         self.out = os.path.join(tmp, "dds")
@@ -128,19 +135,20 @@ class Swarm:
             procs.start("launch-ds", hosts.cmd("ds", {"HFC_DDS_ADDRESS": hosts.addr["ds"]},
                                                [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
             wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
-        for host, only in (("plant", "plant,monitor"), ("agents_a", "1,2,3"), ("agents_b", "4,5,6")):
+        for host, only in layout:
             # As in docker compose: the profiles named by the environment.
             env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES}
             if server:
                 env["ROS_DISCOVERY_SERVER"] = self.locator
             else:
-                env["HFC_DDS_PEERS"] = ",".join(hosts.addr[h] for h in self.HOSTS)
-            extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == "plant" else []
+                env["HFC_DDS_PEERS"] = ",".join(hosts.addr[h] for h in peers)
+            extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == self.monitor_host else []
             procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--duration", str(duration),
                                                                                    "--only", only] + extra), tmp)
 
-    def log(self, host="plant"):
-        return os.path.join(self.tmp, "launch-%s.log" % host)
+    def log(self, host=None):
+        """A host's launcher log; by default the monitor's (its progress lines: harness.sim_time)."""
+        return os.path.join(self.tmp, "launch-%s.log" % (host or self.monitor_host))
 
     def server_pid(self):
         m = re.search(r"started discovery-server \(pid (\d+)\)", open(self.log("ds")).read())
@@ -171,20 +179,22 @@ def wait_until(pred, what, procs, timeout=300):
 
 
 def multihost(bin_dir, domain):
-    """Two 20 s flights across 4 hosts with a discovery server: both must equal hfc_sim's.  In the
-    second the server is killed (SIGKILL) at t = 5 s: matched participants keep talking."""
+    """Three 20 s flights across hosts with a discovery server: each must equal hfc_sim's.  The second puts the
+    monitor on a host of its own (its record stream crosses the bridge).  In the third the server is killed
+    (SIGKILL) at t = 5 s: matched participants keep talking."""
     with tempfile.TemporaryDirectory() as tmp:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
         with Hosts("10.77.1", Swarm.DS_HOSTS) as hosts:
-            for kill_at in (None, 5.0):
-                run_dir = os.path.join(tmp, "kill" if kill_at else "plain")
+            for kill_at, apart in ((None, False), (None, True), (5.0, False)):
+                run_dir = os.path.join(tmp, "kill" if kill_at else "apart" if apart else "plain")
                 os.mkdir(run_dir)
                 with harness.Procs() as procs:
                     t0 = time.time()
                     # The kill waits for the monitor's progress lines (t = ...), which --quiet would hide.
-                    swarm = Swarm(hosts, procs, bin_dir, run_dir, domain, PAPER, 20, quiet=not kill_at)
+                    swarm = Swarm(hosts, procs, bin_dir, run_dir, domain, PAPER, 20, quiet=not kill_at,
+                                  monitor_apart=apart)
                     if kill_at:
                         pid = swarm.server_pid()
                         wait_until(lambda: harness.sim_time(swarm.log()) >= kill_at, "t = %.0f s" % kill_at, procs)
@@ -197,12 +207,14 @@ def multihost(bin_dir, domain):
                               "the server's launcher did not report the kill (code %s):\n%s" % (ds.returncode, ds_log[-2000:]))
                     swarm.wait(900)
                     worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
-                    ready = re.search(r"all 6 agents ready ([0-9.]+) s after", open(swarm.log()).read())
+                    ready = re.search(r"all 6 agents ready ([0-9.]+) s after", open(swarm.log("plant")).read())
                     check(ready, "no ready line in the plant's log")
-                    what = ("discovery server SIGKILLed at t = %.2f s, the swarm flew on: " % t_kill) if kill_at else ""
-                    print("%s4 hosts (%s), discovery server %s: all 6 agents ready %s s after the plant started; "
+                    what = ("discovery server SIGKILLed at t = %.2f s, the swarm flew on: " % t_kill) if kill_at else \
+                        "the monitor on a host of its own: " if apart else ""
+                    print("%s%d hosts (%s), discovery server %s: all 6 agents ready %s s after the plant started; "
                           "%d rows equal to hfc_sim, max relative difference %.3g (%.0f s wall)" % (
-                              what, ", ".join("%s %s" % kv for kv in hosts.addr.items()), swarm.locator,
+                              what, 5 if apart else 4, ", ".join("%s %s" % kv for kv in hosts.addr.items()
+                                                                 if kv[0] != "monitor" or apart), swarm.locator,
                               ready.group(1), rows, worst, time.time() - t0))
 
 
