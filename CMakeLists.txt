@@ -23,6 +23,16 @@ add_library(hfc_warnings INTERFACE)
 target_compile_options(hfc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
 target_link_libraries(hfc_warnings INTERFACE hfc_cxx_standard)
 
+# Sanitizers for every target, generated code and tests included (scripts/test --sanitize): a report is fatal.
+set(HFC_SANITIZE "" CACHE STRING "Sanitizers: address,undefined | thread | empty for none")
+if(HFC_SANITIZE)
+  if(NOT HFC_SANITIZE MATCHES "^(address,undefined|address|undefined|thread)$")
+    message(FATAL_ERROR "HFC_SANITIZE='${HFC_SANITIZE}': use address,undefined, address, undefined or thread")
+  endif()
+  add_compile_options(-fsanitize=${HFC_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${HFC_SANITIZE})
+endif()
+
 # Every program lands in build/bin, so hfc_launch finds its siblings next to itself.
 function(hfc_program target)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
