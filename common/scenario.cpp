@@ -15,6 +15,7 @@ agents::UavController::Params Scenario::controller_params(int index) const {
   p.pinning = graph->pinning()(index);
   p.airframe = u.airframe;
   p.reference = reference;
+  p.reference.offset = u.formation_offset;
   p.virtual_agent = virtual_agent;
   p.observer = observer;
   p.position = position;

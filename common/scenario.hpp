@@ -20,6 +20,7 @@ struct UavConfig {
   int id = 1;                              ///< 1-based, = position in the list
   AirframeParams airframe;
   Vec3 initial_position = Vec3::Zero();    ///< [m]; every other initial state is zero
+  Vec3 formation_offset = Vec3::Zero();    ///< d_i [m] added to the Eq (46) reference (not in paper)
 };
 
 /// How the processes talk (the DDS runner only; hfc_sim ignores it).

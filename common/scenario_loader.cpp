@@ -359,6 +359,7 @@ Scenario parse_tree(const std::string& yaml_text, const std::string& source, con
                          std::to_string(u.id));
     read_airframe(m, u.airframe);
     m.read<3>("initial_position", u.initial_position, true);
+    m.read<3>("formation_offset", u.formation_offset);
     m.finish();
     s.uavs.push_back(u);
   }

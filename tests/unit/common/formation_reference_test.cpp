@@ -31,5 +31,24 @@ TEST(FormationReference, DerivativesMatchFiniteDifferences) {
   EXPECT_NEAR(b.position(2), 0.5 + 0.15 * t, 1e-12);
 }
 
+TEST(FormationReference, OffsetShiftsPositionOnly) {
+  // Given the paper's reference with dphi = 0 and UAV 3's offset d_3 = (1, -2, 0.5)
+  FormationReference::Params p;
+  p.phase_step = 0.0;
+  p.offset = Vec3(1.0, -2.0, 0.5);
+  FormationReference::Params centre_params;
+  centre_params.phase_step = 0.0;
+  // When it is sampled at t = 10 s
+  const ReferenceSample r = FormationReference(p, 3).at(10.0);
+  const ReferenceSample centre = FormationReference(centre_params, 3).at(10.0);
+  // Then the position is the circle's point plus d_3 (hand values: a = w t = 0.8 rad), and the velocity and
+  // acceleration are the circle's
+  EXPECT_NEAR(r.position(0), 3.0 * 0.6967067093471654 + 1.0, 1e-12);   // 3 cos(0.8) + 1
+  EXPECT_NEAR(r.position(1), 3.0 * 0.7173560908995228 - 2.0, 1e-12);   // 3 sin(0.8) - 2
+  EXPECT_NEAR(r.position(2), 0.5 + 1.5 + 0.5, 1e-12);                  // z0 + c t + 0.5
+  EXPECT_EQ(r.velocity, centre.velocity);
+  EXPECT_EQ(r.acceleration, centre.acceleration);
+}
+
 }  // namespace
 }  // namespace hfc

@@ -114,6 +114,20 @@ TEST(ScenarioLoader, ExtendsMergesOverTheBase) {
   EXPECT_EQ(s.size(), 6);
 }
 
+TEST(ScenarioLoader, ReadsAFormationOffsetIntoThatUavsReference) {
+  // Given the paper scenario with UAV 2's formation_offset set (absent: zero, Eq (46) exactly)
+  const std::string text =
+      replaced(paper_text(), "initial_position: [1.0, 2.0, 0.0]}", "initial_position: [1.0, 2.0, 0.0], formation_offset: [0.5, -1, 2]}");
+  // When it is loaded
+  const Scenario s = parse_scenario(text, "paper.yaml");
+  // Then UAV 2's controller gets d_2 and UAV 1's stays zero
+  EXPECT_EQ(s.uavs[1].formation_offset, Vec3(0.5, -1, 2));
+  EXPECT_EQ(s.controller_params(1).reference.offset, Vec3(0.5, -1, 2));
+  EXPECT_EQ(s.controller_params(0).reference.offset, Vec3::Zero());
+  EXPECT_THAT(errors(replaced(text, "formation_offset: [0.5, -1, 2]", "formation_offset: [0.5, -1]")),
+              HasSubstr("bad.yaml:uavs[1].formation_offset:"));
+}
+
 TEST(ScenarioLoader, OverridesAreAppliedAndValidated) {
   ScenarioOverrides o;
   o.variant = agents::Variant::kToc;
