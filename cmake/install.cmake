@@ -16,7 +16,7 @@ set(HFC_RUNTIME_COMPONENT runtime)  # the package hfc
 set(HFC_DEV_COMPONENT dev)          # the package hfc-dev
 
 # --- Programs ----------------------------------------------------------------------------------------------
-set(HFC_CXX_PROGRAMS hfc_sim)
+set(HFC_CXX_PROGRAMS hfc_sim hfc_scenario_program)  # targets; a program is named by its OUTPUT_NAME if set
 if(HFC_BUILD_DDS)
   list(APPEND HFC_CXX_PROGRAMS hfc_plant hfc_agent hfc_monitor hfc_launch hfc_topic)
 endif()
@@ -48,6 +48,19 @@ set(HFC_NAME_hfc_launch "runs the multi-process DDS swarm: plant, one agent per 
 set(HFC_NAME_hfc_topic "lists, echoes and measures the DDS topics of a running swarm")
 set(HFC_NAME_hfc_plot "the figures of the paper and a report from a run")
 set(HFC_NAME_hfc_sweep "runs hfc_sim over a grid of parameters and seeds, into one CSV and plots")
+set(HFC_NAME_hfc_scenario "writes a seeded scenario for N UAVs (formation, graph, airframes) that extends config/paper.yaml")
+
+# The program's file name (hfc_scenario for the target hfc_scenario_program): man page and completion.
+function(hfc_program_name target out)
+  set(name ${target})
+  if(TARGET ${target})
+    get_target_property(o ${target} OUTPUT_NAME)
+    if(o)
+      set(name ${o})
+    endif()
+  endif()
+  set(${out} ${name} PARENT_SCOPE)
+endfunction()
 
 set(HFC_ALL_PROGRAM_FILES)
 set(HFC_ALL_PROGRAM_DEPENDS)
@@ -64,10 +77,11 @@ find_program(HELP2MAN help2man)
 find_program(GZIP gzip)
 set(HFC_MAN_PAGES)
 if(HELP2MAN AND GZIP)
-  foreach(p ${HFC_CXX_PROGRAMS} ${HFC_PY_PROGRAMS})
-    if(TARGET ${p})
-      set(exe $<TARGET_FILE:${p}>)
-      set(dep ${p})
+  foreach(target ${HFC_CXX_PROGRAMS} ${HFC_PY_PROGRAMS})
+    hfc_program_name(${target} p)
+    if(TARGET ${target})
+      set(exe $<TARGET_FILE:${target}>)
+      set(dep ${target})
     else()
       set(exe ${PROJECT_BINARY_DIR}/bin/${p})
       set(dep ${exe})
@@ -100,7 +114,8 @@ else()
 endif()
 
 set(HFC_COMPLETIONS)
-foreach(p ${HFC_CXX_PROGRAMS} ${HFC_PY_PROGRAMS})
+foreach(target ${HFC_CXX_PROGRAMS} ${HFC_PY_PROGRAMS})
+  hfc_program_name(${target} p)
   list(APPEND HFC_COMPLETIONS ${HFC_COMPLETION_DIR}/${p})
 endforeach()
 add_custom_command(

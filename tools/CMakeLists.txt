@@ -14,6 +14,17 @@ if(HFC_BUILD_DDS)
   hfc_program(hfc_topic)
 endif()
 
+# hfc_scenario: a scenario for N UAVs that extends config/paper.yaml.  Its pure part (formation, graph
+# and Lemma 1, airframes, initial positions, the YAML text); the program's target is hfc_scenario_program,
+# since hfc_scenario is the Scenario library's (common/).
+add_library(hfc_scenario_generator scenario_generator.cpp)
+target_include_directories(hfc_scenario_generator PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hfc_scenario_generator PUBLIC hfc_common PRIVATE hfc_warnings)
+add_executable(hfc_scenario_program scenario_main.cpp)
+set_target_properties(hfc_scenario_program PROPERTIES OUTPUT_NAME hfc_scenario)
+target_link_libraries(hfc_scenario_program PRIVATE hfc_scenario_generator hfc_app hfc_warnings)
+hfc_program(hfc_scenario_program)
+
 # hfc_sweep: hfc_sim over a grid of --set values and seeds (Debian's python3-matplotlib).
 configure_file(hfc_sweep.py ${PROJECT_BINARY_DIR}/bin/hfc_sweep @ONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -79,6 +79,11 @@ endif()
 add_test(NAME hfc_sweep COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py ${PROJECT_BINARY_DIR}/bin
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(hfc_sweep PROPERTIES LABELS "integration;fast" TIMEOUT 180)
+# hfc_scenario: generated scenarios for N = 6, 12, 25 and every graph kind flown by hfc_sim, repeatability,
+# refusals; an N = 12 flight that settles (its figures printed) and hfc_sim's steps/s at N = 100 (printed).
+add_test(NAME hfc_scenario COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scenario_gen_test.py ${PROJECT_BINARY_DIR}/bin
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(hfc_scenario PROPERTIES LABELS "integration;fast" TIMEOUT 600)
 
 # Installation (docs/install.md): cmake --install into a temporary prefix, everything run from there, man pages
 # rendered, completion exercised, an outside project built against it (tests/consumer); cpack -G DEB and the

@@ -33,8 +33,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "dds
 import harness  # noqa: E402
 from harness import check  # noqa: E402
 
-PROGRAMS = ["hfc_sim", "hfc_plant", "hfc_agent", "hfc_monitor", "hfc_launch", "hfc_plot", "hfc_topic", "hfc_sweep",
-            "hfc_health"]
+PROGRAMS = ["hfc_sim", "hfc_scenario", "hfc_plant", "hfc_agent", "hfc_monitor", "hfc_launch", "hfc_plot", "hfc_topic",
+            "hfc_sweep", "hfc_health"]
 WITH_MAN = [p for p in PROGRAMS if p != "hfc_health"]  # hfc_health is a sh script with no --help
 
 

@@ -4,3 +4,4 @@ hfc_unit_test(hfc_topic_core_test
 if(HFC_BUILD_DDS)
   hfc_unit_test(hfc_sample_decoder_test SOURCES sample_decoder_test.cpp LIBS hfc_topic_dds)
 endif()
+hfc_unit_test(hfc_scenario_generator_test SOURCES scenario_generator_test.cpp LIBS hfc_scenario_generator)
