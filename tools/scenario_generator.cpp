@@ -176,7 +176,7 @@ FormationLayout make_formation(const GeneratorParams& p) {
       for (int a = 0; a < 3; ++a) d(a) = round_to(d(a) - mean(a), 1e6);  // µm: readable, exact enough
   }
   const double closest = min_pairwise_distance(f.reference_at_start());
-  if (p.min_separation > closest)
+  if (p.min_separation > closest + 1e-9)  // 1 nm: spacing = min_separation is allowed despite cos and sin
     throw GeneratorError("--spacing", "the " + std::string(formation_name(p.formation)) + " formation puts two references " +
                                           sig(closest, 6) + " m apart, under --min-separation " +
                                           num(p.min_separation) + " m; raise --spacing");

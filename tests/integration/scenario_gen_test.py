@@ -19,7 +19,7 @@ import subprocess
 import sys
 import tempfile
 
-BIN, SRC = sys.argv[1], os.path.abspath(sys.argv[2])
+BIN, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
 CASES = sys.argv[3:] or ["load", "repeat", "refuse", "settle", "rate"]
 GEN = os.path.join(BIN, "hfc_scenario")
 SIM = os.path.join(BIN, "hfc_sim")
@@ -98,13 +98,17 @@ def case_load(tmp):
 def case_repeat(tmp):
     for g in GRAPHS:
         args = ["--uavs", "12", "--airframes", "spread", "--initial-spread", "3"] + g
-        a, b, c = (os.path.join(tmp, x + ".yaml") for x in "abc")
-        generate(a, args + ["--seed", "11"])
-        generate(b, args + ["--seed", "11"])
-        generate(c, args + ["--seed", "12"])
-        with open(a, "rb") as fa, open(b, "rb") as fb:
-            check(fa.read() == fb.read(), "%s: the same seed gave different files" % " ".join(g))
-        check(body(a) != body(c), "%s: seeds 11 and 12 gave the same scenario" % " ".join(g))
+        # The same command (so the same header), twice; then another seed.
+        path = os.path.join(tmp, "repeat.yaml")
+        generate(path, args + ["--seed", "11"])
+        with open(path, "rb") as f:
+            first = f.read()
+        generate(path, args + ["--seed", "11"])
+        with open(path, "rb") as f:
+            check(f.read() == first, "%s: the same seed gave different files" % " ".join(g))
+        first_body = body(path)
+        generate(path, args + ["--seed", "12"])
+        check(body(path) != first_body, "%s: seeds 11 and 12 gave the same scenario" % " ".join(g))
     print("repeat: same seed byte-identical, other seed different, for every graph kind")
 
 
@@ -116,8 +120,8 @@ def case_refuse(tmp):
         (["-n", "1"], "--uavs: must be 2..1000"),
         (["-n", "1001"], "--uavs: must be 2..1000"),
         (["-n", "6", "--spacing", "0.3"], "--spacing: the circle formation puts two references 0.3 m apart, under --min-separation 0.5 m"),
-        (["-n", "30", "--formation", "grid", "--spacing", "0.6", "--initial-spread", "0.05", "--min-separation", "0.6"],
-         "--min-separation: cannot place UAV"),
+        (["-n", "30", "--formation", "grid", "--spacing", "0.6", "--min-separation", "0.8"],
+         "--spacing: the grid formation puts two references 0.6 m apart, under --min-separation 0.8 m"),
         (["-n", "6", "--k", "2"], "--k: only with --graph knn"),
         (["-n", "6", "--radius", "4"], "--radius: a circle's radius follows from --spacing"),
         (["-n", "6", "--airframe-spread", "0.1"], "--airframe-spread: only with --airframes spread"),
