@@ -9,7 +9,7 @@ usage: scenario_gen_test.py BIN_DIR SOURCE_DIR [CASE ...]     (cases: load, repe
   - repeat: the same command gives a byte-identical file, another seed a different body (header aside);
   - refuse: impossible parameters exit 2 with one line `hfc_scenario: --option: reason`, and write nothing;
   - settle: a generated N = 12 scenario (circle, knn k = 2, Table 2 spread 5 %) flown SETTLE_S s: it settles
-            below 0.1 m and its formation error bound over the last 10 s is under 0.05 m (printed);
+            below 0.1 m by 20 s and its formation error bound over the last 10 s is under 0.01 m (printed);
   - rate:   hfc_sim's steps/s for a generated N = 100 scenario at 1 ms, 5 s of flight (printed, not judged).
 """
 import json
@@ -26,7 +26,9 @@ SIM = os.path.join(BIN, "hfc_sim")
 PAPER = os.path.join(SRC, "config", "paper.yaml")
 GRAPHS = [["--graph", "directed-ring"], ["--graph", "bidirectional-ring"], ["--graph", "knn", "--k", "3"],
           ["--graph", "random", "--degree", "2"]]
-SETTLE_S = 40.0  # measured: the N = 12 scenario below settles below 0.1 m at about 14 s (see the printout)
+# Measured: the N = 12 scenario of case_settle is below 0.1 m from t = 14.7 s and below 0.01 m from t = 16.1 s, and
+# its bound over 20..30 s is 1.7e-4 m (0.44 s of wall time); 30 s leaves a 10 s window after settling.
+SETTLE_S = 30.0
 
 
 class Fail(Exception):
@@ -152,17 +154,21 @@ def case_settle(tmp):
     print("settle: N = 12 (circle 2 m, knn k = 2, spread 5 %%) flown %.0f s in %.1f s: formation error below 0.1 m "
           "from t = %s s, below 0.01 m from t = %s s; bound over the last 10 s %.4g m" %
           (SETTLE_S, s["wall_time_s"], settle, s["settle_time_s"]["0.01"], bound))
-    check(settle is not None and settle < SETTLE_S - 10.0, "N = 12 never settled below 0.1 m (settle_time_s %s)" % settle)
-    check(bound < 0.05, "N = 12 formation error bound over the last 10 s is %.4g m, expected < 0.05 m" % bound)
+    check(settle is not None and settle < SETTLE_S - 10.0, "N = 12 did not settle below 0.1 m by %.0f s (settle_time_s %s)" %
+          (SETTLE_S - 10.0, settle))
+    check(bound < 0.01, "N = 12 formation error bound over the last 10 s is %.4g m, expected < 0.01 m" % bound)
 
 
 def case_rate(tmp):
     path = os.path.join(tmp, "n100.yaml")
-    generate(path, ["-n", "100", "--spacing", "2", "--graph", "knn", "--k", "3", "--seed", "1"])
+    # A grid whose centre flies the paper's circle (measured: below 0.1 m from t = 11.1 s, bound 5.6e-4 m over
+    # 50..60 s).  A circle of 100 at 2 m would have r = 31.8 m and a 2.5 m/s reference, and diverges.
+    generate(path, ["-n", "100", "--formation", "grid", "--spacing", "1.5", "--initial-spread", "1", "--graph", "knn",
+                    "--k", "3", "--seed", "1"])
     s = fly(path, os.path.join(tmp, "n100"), 5.0)
     steps = s["steps_flown"]
     rate = steps / s["wall_time_s"]
-    print("rate: hfc_sim, N = 100 generated (circle, knn k = 3), t_step 1 ms, 5 s flown: %d steps in %.2f s = %.0f "
+    print("rate: hfc_sim, N = 100 generated (grid 1.5 m, knn k = 3), t_step 1 ms, 5 s flown: %d steps in %.2f s = %.0f "
           "steps/s = %.2fx real time (issue 12's target: >= 10x)" % (steps, s["wall_time_s"], rate, rate / 1000.0))
     check(steps == 5000 and s["completed"], "N = 100: %s steps, completed %s" % (steps, s["completed"]))
 
