@@ -316,6 +316,10 @@ def main():
                 print("%s: %.0f s" % (case.__name__, time.time() - t))
                 if code:
                     break
+            left = run("docker", "images", "-q", "-f", "dangling=true", "-f", "label=org.hfc.image=runtime").stdout.split()
+            if code == 0 and left:
+                print("FAIL: rebuilding hfc:latest left untagged images behind: %s" % left)
+                code = 1
     finally:
         subprocess.run([ENGINE, "stop", dockerd])
     print("docker_engine: %s in %.0f s wall" % ("passed" if code == 0 else "FAILED", time.time() - t0))
