@@ -274,7 +274,9 @@ def netloss(bin_dir, domain):
 
 
 def netfaults(bin_dir, domain):
-    duration = 100  # the formation settles at about 55 s (README, Results): the last 20 s come after it
+    # The faults last 10 s + 5 s of wall time, during which a fast swarm flies on (the cut ends at t = 20-30 s of
+    # flight); the formation then takes about 55 s to settle again, as from t = 0: 140 s leave the last 20 s after.
+    duration = 140
     # HFC_KEEP_LOGS=1 keeps the processes' logs (printed path) for a post-mortem.
     scratch = contextlib.nullcontext(tempfile.mkdtemp(prefix="hfc_netfaults_")) if os.environ.get("HFC_KEEP_LOGS") \
         else tempfile.TemporaryDirectory()

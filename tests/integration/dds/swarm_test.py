@@ -225,8 +225,10 @@ def wait_sim_time(log_path, t, procs, timeout=300):
 
 def kill_restart(bin_dir, domain):
     """SIGKILL agent 3 at t = 20 s, start it again at t = 25 s: the others fly on, it rejoins, and the
-    formation re-converges by the end."""
-    duration = 80
+    formation re-converges by the end.  From a restart the formation takes about as long to settle as from
+    t = 0 (about 55 s), and a fast swarm flies on while the new process starts (it rejoined at t = 28-30 s on
+    an idle machine): 120 s leave the last 20 s after it."""
+    duration = 120
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         cfg = overlay(tmp, "dds: {step_timeout: 2.0}\n")
         out = os.path.join(tmp, "dds")
