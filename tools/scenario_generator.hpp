@@ -28,7 +28,7 @@ namespace hfc::tools {
 
 enum class FormationKind { kCircle, kGrid, kLine, kWedge };
 enum class GraphKind { kDirectedRing, kBidirectionalRing, kNearest, kRandom };
-enum class AirframeKind { kTable2, kSpread };
+enum class AirframeKind { kBase, kSpread };
 
 /// A choice that cannot be met, naming the command-line option that made it so ("--k", "--min-separation").
 class GeneratorError : public std::invalid_argument {
@@ -50,7 +50,9 @@ struct GeneratorParams {
   int k = 2;                                        ///< k-nearest: in-neighbours per UAV, 1..N-1
   int degree = 2;                                   ///< random: in-degree of every UAV, 1..N-1
   bool pin_all = true;                              ///< b_i = 1 for every UAV (the paper), else b_1 = 1 only
-  AirframeKind airframes = AirframeKind::kTable2;
+  AirframeKind airframes = AirframeKind::kBase;
+  /// The base scenario's airframes (Table 2 for config/paper.yaml), repeated cyclically; at least one.
+  std::vector<AirframeParams> base_airframes;
   double airframe_spread = 0.05;                    ///< relative, [0, 0.5): each value in row*(1 +- spread)
   double initial_spread = 2.0;                      ///< [m] initial xy within this of x^d_i(0), >= 0
   double min_separation = 0.5;                      ///< [m] between any two initial positions, >= 0
@@ -65,9 +67,6 @@ struct FormationLayout {
   /// x^d_i(0) [m] for each UAV: [r cos((i-1) dphi), r sin((i-1) dphi), 0] + d_i (z0 left out).
   std::vector<Vec3> reference_at_start() const;
 };
-
-/// Table 2 of Fei, Sun & Shi: the six airframes.
-const std::vector<AirframeParams>& table2();
 
 /// Independent random streams per part (formation, graph, airframes, positions), so that changing
 /// one choice does not change another's draws.  splitmix64 of seed and part.

@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/app/process_main.hpp"
+#include "common/scenario_loader.hpp"
 #include "tools/scenario_generator.hpp"
 
 namespace {
@@ -49,7 +50,7 @@ int main(int argc, char** argv) {
                "extends config/paper.yaml, seeded and repeatable; the graph is checked against Lemma 1 and the file "
                "against the strict loader before it is written"};
   hfc::tools::GeneratorParams p;
-  std::string formation = "circle", graph = "directed-ring", airframes = "table2", pinning = "all";
+  std::string formation = "circle", graph = "directed-ring", airframes = "base", pinning = "all";
   std::string out = "-", base = "config/paper.yaml", name;
   std::optional<int> k, degree;
   std::optional<double> radius, airframe_spread;
@@ -73,9 +74,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"all", "first"}))
       ->capture_default_str();
   app.add_option("--airframes", airframes,
-                 "table2: the paper's Table 2 rows cyclically; spread: each value drawn within --airframe-spread of "
-                 "its row (seeded)")
-      ->check(CLI::IsMember({"table2", "spread"}))
+                 "base: the --base scenario's airframes cyclically (Table 2 for config/paper.yaml); spread: each "
+                 "value drawn within --airframe-spread of its airframe (seeded)")
+      ->check(CLI::IsMember({"base", "spread"}))
       ->capture_default_str();
   app.add_option("--airframe-spread", airframe_spread, "spread: relative half-width, in [0, 0.5) (default 0.05)");
   app.add_option("--initial-spread", p.initial_spread, "[m] each initial position within this of its reference (xy, z = 0)")
@@ -98,7 +99,7 @@ int main(int argc, char** argv) {
                                                   {"random", GraphKind::kRandom}};
     p.formation = formations.at(formation);
     p.graph = graphs.at(graph);
-    p.airframes = airframes == "table2" ? AirframeKind::kTable2 : AirframeKind::kSpread;
+    p.airframes = airframes == "base" ? AirframeKind::kBase : AirframeKind::kSpread;
     p.pin_all = pinning == "all";
     // An option that the other choices would ignore is refused, not silently dropped.
     if (k && p.graph != GraphKind::kNearest) throw ConfigError({"--k: only with --graph knn, not " + graph});
@@ -112,6 +113,10 @@ int main(int argc, char** argv) {
     if (radius) p.radius = *radius;
     if (airframe_spread) p.airframe_spread = *airframe_spread;
 
+    // The airframes come from the base scenario (config/paper.yaml: Table 2), loaded as strictly as any.
+    if (!fs::is_regular_file(base)) throw ConfigError({"--base: " + base + " is not a file"});
+    for (const hfc::UavConfig& u : hfc::load_scenario(base).uavs) p.base_airframes.push_back(u.airframe);
+
     hfc::tools::GeneratedScenario g;
     try {
       g = hfc::tools::generate(p);
@@ -123,7 +128,6 @@ int main(int argc, char** argv) {
     const fs::path out_path = to_stdout ? fs::current_path() / "stdout.yaml" : fs::absolute(out);
     if (!to_stdout && fs::exists(out_path) && !overwrite)
       throw ConfigError({"--out: " + out + " exists; pass --overwrite to replace it"});
-    if (!fs::is_regular_file(base)) throw ConfigError({"--base: " + base + " is not a file"});
     hfc::tools::YamlHeader h;
     h.command_line = shell_line(hfc::app::provenance().command_line);
     h.name = name.empty() ? "gen-" + formation + "-" + graph + "-n" + std::to_string(p.uavs) + "-s" + std::to_string(p.seed) : name;

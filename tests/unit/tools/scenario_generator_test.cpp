@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -11,11 +12,27 @@ namespace {
 
 using testing::HasSubstr;
 
+/// A base scenario's airframes: three distinct ones (mass 2.0, 2.1, 2.2 kg; arm 0.3, 0.31, 0.32 m; ...).
+std::vector<AirframeParams> base_airframes() {
+  std::vector<AirframeParams> base;
+  for (int i = 0; i < 3; ++i) {
+    AirframeParams a;
+    a.mass = 2.0 + 0.1 * i;
+    a.arm_length = 0.3 + 0.01 * i;
+    a.inertia = Vec3(1.2 + 0.01 * i, 1.3, 2.5);
+    a.drag = 1.0e-2 + 1.0e-3 * i;
+    a.yaw_coefficient = 5.0e-2 + 1.0e-3 * i;
+    base.push_back(a);
+  }
+  return base;
+}
+
 GeneratorParams params(int n, FormationKind f = FormationKind::kCircle, GraphKind g = GraphKind::kDirectedRing) {
   GeneratorParams p;
   p.uavs = n;
   p.formation = f;
   p.graph = g;
+  p.base_airframes = base_airframes();
   return p;
 }
 
@@ -132,21 +149,22 @@ TEST(ScenarioGenerator, PinningIsEveryUavOrTheFirstOnly) {
   EXPECT_EQ(g.pinning(), (Eigen::VectorXd(5) << 1, 0, 0, 0, 0).finished());
 }
 
-TEST(ScenarioGenerator, Table2RepeatsCyclicallyOrSpreadsWithinTheBound) {
+TEST(ScenarioGenerator, BaseAirframesRepeatCyclicallyOrSpreadWithinTheBound) {
   GeneratorParams p = params(13);
   const auto rows = make_airframes(p);
-  // UAV 7 and 13 are Table 2's row 1, UAV 9 its row 3 (m = 2.11, J_z = 2.51, K = 1.4e-2)
-  EXPECT_DOUBLE_EQ(rows[6].mass, 2.08);
-  EXPECT_DOUBLE_EQ(rows[12].arm_length, 0.29);
-  EXPECT_DOUBLE_EQ(rows[8].mass, 2.11);
-  EXPECT_DOUBLE_EQ(rows[8].inertia(2), 2.51);
-  EXPECT_DOUBLE_EQ(rows[8].drag, 1.4e-2);
+  // Of a base of three: UAV 4, 7, 10 and 13 are its first airframe, UAV 9 its third (m = 2.2, J_x = 1.22)
+  EXPECT_DOUBLE_EQ(rows[3].mass, 2.0);
+  EXPECT_DOUBLE_EQ(rows[12].arm_length, 0.3);
+  EXPECT_DOUBLE_EQ(rows[8].mass, 2.2);
+  EXPECT_DOUBLE_EQ(rows[8].inertia(0), 1.22);
+  EXPECT_DOUBLE_EQ(rows[8].drag, 1.2e-2);
+  EXPECT_DOUBLE_EQ(rows[7].yaw_coefficient, 5.1e-2);
   p.airframes = AirframeKind::kSpread;
   p.airframe_spread = 0.1;
   const auto spread = make_airframes(p);
   bool any_differs = false;
   for (int i = 0; i < 13; ++i) {
-    const AirframeParams& row = table2()[static_cast<size_t>(i % 6)];
+    const AirframeParams& row = p.base_airframes[static_cast<size_t>(i % 3)];
     EXPECT_LE(std::abs(spread[static_cast<size_t>(i)].mass / row.mass - 1.0), 0.1 + 1e-3) << "UAV " << i + 1;
     EXPECT_LE(std::abs(spread[static_cast<size_t>(i)].yaw_coefficient / row.yaw_coefficient - 1.0), 0.1 + 1e-3);
     any_differs = any_differs || spread[static_cast<size_t>(i)].mass != row.mass;
@@ -154,6 +172,9 @@ TEST(ScenarioGenerator, Table2RepeatsCyclicallyOrSpreadsWithinTheBound) {
   EXPECT_TRUE(any_differs);
   p.airframe_spread = 0.5;
   EXPECT_THAT(refusal([&] { make_airframes(p); }), HasSubstr("--airframe-spread: must be in [0, 0.5)"));
+  p.airframe_spread = 0.1;
+  p.base_airframes.clear();
+  EXPECT_THAT(refusal([&] { make_airframes(p); }), HasSubstr("--base: the base scenario has no uavs"));
 }
 
 TEST(ScenarioGenerator, InitialPositionsKeepTheirDistanceAndStayNearTheirReference) {
