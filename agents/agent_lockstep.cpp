@@ -77,6 +77,7 @@ void AgentLockstep::on_error(size_t j, const ErrorSample& m, Seconds now) {
                              fmt("%g", m.error.delta_x_bar(0)) + ")");
     return;
   }
+  if (first_ && m.step > 0) swarm_flying_ = true;
   Edge& e = edges_[j];
   e.errors[m.step] = m.error;
   ++e.received;
@@ -101,7 +102,10 @@ void AgentLockstep::on_error(size_t j, const ErrorSample& m, Seconds now) {
   }
 }
 
-void AgentLockstep::on_plant_phase(PlantPhase p, Seconds) { plant_phase_ = p; }
+void AgentLockstep::on_plant_phase(PlantPhase p, Seconds) {
+  plant_phase_ = p;
+  plant_seen_ = true;
+}
 
 void AgentLockstep::on_edge_liveliness(size_t j, bool alive) {
   edges_[j].alive = alive;
@@ -400,10 +404,17 @@ AgentLockstep::Result AgentLockstep::poll(Seconds now) {
         // and never less than twice the step timeout, which the plant may spend on a dead agent.  Once
         // flying, a cut link can outlast the plant's step timeout, after which the plant flies on
         // without this UAV and takes it back when its commands resume; one that outlasts rebuild_after
-        // rebuilds the participant.
-        const Seconds wait = first_ ? std::max(s_.dds.ready_timeout, 2.0 * s_.dds.step_timeout) : s_.dds.rebuild_after;
+        // rebuilds the participant.  An agent that joins a flying swarm (the plant running, or a
+        // neighbour's error past step 0) gets a state within milliseconds; none for rebuild_after means the
+        // plant has not matched this participant (seen with Fast DDS 2.9 over SHM: an agent restarted after
+        // a SIGKILL heard its neighbour but nothing of the plant for 30 s), so it rebuilds too.
+        // Matched, yet not even the plant's last status (TRANSIENT_LOCAL, delivered on matching) has come:
+        // nothing reaches this participant, and waiting longer does not help either.
+        const bool late = first_ && (joining_ || swarm_flying_ || !plant_seen_);
+        const Seconds wait =
+            first_ && !late ? std::max(s_.dds.ready_timeout, 2.0 * s_.dds.step_timeout) : s_.dds.rebuild_after;
         if (now - stage_since_ > wait) {
-          if (!first_ || p_.rebuilt) {
+          if (!first_ || p_.rebuilt || late) {
             log(LogLevel::kWarn, "no state for step " + std::to_string(agent_->next_step()) + " from the plant for " +
                                      fmt("%.1f", wait) + " s: rebuilding this agent's participant");
             return rebuild(now);

@@ -184,6 +184,8 @@ class AgentLockstep {
   std::optional<Seconds> plant_done_at_;
   std::optional<Seconds> unheard_since_;
   bool joining_ = false, first_ = true, waiting_errors_ = false, published_error_ = false;
+  bool swarm_flying_ = false;  ///< before the first state, a neighbour's error past step 0 arrived
+  bool plant_seen_ = false;    ///< a plant status arrived (TRANSIENT_LOCAL: at once when matched)
   std::deque<StateSample> states_;
   std::vector<Edge> edges_;
 

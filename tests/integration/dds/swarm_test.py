@@ -227,10 +227,12 @@ def kill_restart(bin_dir, domain):
     """SIGKILL agent 3 at t = 20 s, start it again at t = 25 s: the others fly on, it rejoins, and the
     formation re-converges by the end.  From a restart the formation takes about as long to settle as from
     t = 0 (about 55 s), and a fast swarm flies on while the new process starts (it rejoined at t = 28-30 s on
-    an idle machine): 120 s leave the last 20 s after it."""
+    an idle machine): 120 s leave the last 20 s after it.  rebuild_after 4 s: a restarted agent that hears its
+    neighbours but nothing of the plant rebuilds its participant after 4 s, not 20 (once in CI, over SHM, the
+    plant never matched the new process)."""
     duration = 120
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        cfg = overlay(tmp, "dds: {step_timeout: 2.0}\n")
+        cfg = overlay(tmp, "dds: {step_timeout: 2.0, rebuild_after: 4.0}\n")
         out = os.path.join(tmp, "dds")
         log = os.path.join(tmp, "launch.log")
         launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--only", "plant,monitor,1,2,4,5,6", "--duration",

@@ -55,6 +55,7 @@ class AgentLockstepTest : public testing::Test {
     p.rebuilt = rebuilt;
     m.emplace(s, p, out, now);
     m->on_matching("");
+    m->on_plant_phase(PlantPhase::kWaiting, now);  // its TRANSIENT_LOCAL status comes with the match
     m->poll(now);
     now += 0.25;  // the settling time (0.2 s) passes with the plant still waiting
     m->poll(now);
@@ -351,6 +352,34 @@ TEST_F(AgentLockstepTest, NoStateForRebuildAfterRebuildsButTheFirstStateMayTakeT
   EXPECT_EQ(m->poll(now + s.dds.rebuild_after - 0.1).outcome, Outcome::kContinue);
   EXPECT_EQ(m->poll(now + s.dds.rebuild_after + 0.1).outcome, Outcome::kRebuild);
   EXPECT_TRUE(out.logged("no state for step 1 from the plant for"));
+}
+
+TEST_F(AgentLockstepTest, JoiningAFlyingSwarmWithNoStateForRebuildAfterRebuilds) {
+  // Given a fresh agent that hears nothing of the plant but its neighbour's error of step 500
+  ready();
+  m->on_error(0, error_of_1(500), now);
+  // Then it does not wait the ready timeout: rebuild_after without a state asks for a rebuild
+  EXPECT_EQ(m->poll(now + s.dds.rebuild_after - 0.1).outcome, Outcome::kContinue);
+  EXPECT_EQ(m->poll(now + s.dds.rebuild_after + 0.1).outcome, Outcome::kRebuild);
+  EXPECT_TRUE(out.logged("no state for step 0 from the plant for"));
+  // And one that hears the plant running likewise
+  out = Recorder();
+  AgentLockstep::Params p;
+  p.uav_id = 2;
+  m.emplace(s, p, out, now);
+  m->on_matching("");
+  m->on_plant_phase(PlantPhase::kRunning, now);
+  m->poll(now);
+  EXPECT_EQ(m->poll(now + s.dds.rebuild_after + 0.1).outcome, Outcome::kRebuild);
+  // And one matched that has not even had the plant's status (TRANSIENT_LOCAL: it comes with the match)
+  out = Recorder();
+  m.emplace(s, p, out, now);
+  m->on_matching("");
+  m->poll(now);
+  now += 0.25;  // past the settling time
+  m->poll(now);
+  EXPECT_EQ(m->poll(now + s.dds.rebuild_after - 0.1).outcome, Outcome::kContinue);
+  EXPECT_EQ(m->poll(now + s.dds.rebuild_after + 0.1).outcome, Outcome::kRebuild);
 }
 
 TEST_F(AgentLockstepTest, TheFinalStateEndsTheRunWith0) {
