@@ -283,7 +283,11 @@ def hostile(bin_dir, domain):
         rej = json.load(open(os.path.join(tmp, "dds", "summary.json")))["faults"]["rejected"]
         check(rej["non_finite"] == 2 and rej["unknown_uav"] == 1 and rej["future_step"] == 1 and rej["force_limit"] == 1,
               "rejected %s" % rej)
-        check(rej["impostor"] >= 1 and rej["impostor"] + rej["past_step"] == 4, "rejected %s" % rej)
+        # The three impostor commands race UAV 2's own answer: one that lands before the plant moves on counts as
+        # impostor, a later one as past_step (at 2,000 steps/s all three were late once).  Either way it is
+        # rejected and not integrated; the impostor rule itself has a fake-clock test
+        # (PlantLockstepTest.CommandsFromAnotherParticipantAreImpostors).
+        check(rej["impostor"] + rej["past_step"] == 4, "rejected %s" % rej)
         log = open(os.path.join(tmp, "launch.log")).read()
         for agent, what in (("agent-2", "rejected a virtual error"), ("agent-1", "rejected a state sample")):
             check(re.search(r"\[%s *\].*%s" % (agent, what), log), "%s did not report: %s" % (agent, what))
