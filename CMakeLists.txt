@@ -38,13 +38,18 @@ function(hfc_program target)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endfunction()
 
-# Data flow: config -> plant -> agents -> plant, with the monitor observing.
+# Data flow: config -> plant -> agents -> plant, with the monitor observing.  The layers, lowest first:
+# common/ (math, plain data) and idl/; the pure laws of plant/ and agents/; scenario/, the composition
+# root that configures them; app/, every main's plumbing; then the lockstep classes and *_node adapters
+# (in plant/, agents/, monitor/), sim/, launch/ and tools/.  tests/layering_test.py checks every include.
 if(HFC_BUILD_DDS)
   add_subdirectory(idl)
 endif()
 add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(agents)
+add_subdirectory(scenario)
+add_subdirectory(app)
 add_subdirectory(monitor)
 add_subdirectory(sim)
 add_subdirectory(launch)

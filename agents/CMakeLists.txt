@@ -11,13 +11,13 @@ add_library(hfc_agents_core
 target_link_libraries(hfc_agents_core PUBLIC hfc_common PRIVATE hfc_warnings)
 
 # One agent as both runners use it: the controller, its neighbour filter and the state-link policy,
-# configured from a Scenario.
+# from its own Params (Scenario::agent_params builds them).
 add_library(hfc_uav_agent uav_agent.cpp)
-target_link_libraries(hfc_uav_agent PUBLIC hfc_agents_core hfc_scenario PRIVATE hfc_warnings)
+target_link_libraries(hfc_uav_agent PUBLIC hfc_agents_core PRIVATE hfc_warnings)
 
-# The agent's side of the lockstep protocol (pure: no DDS, time passed in).
+# The agent's side of the lockstep protocol (pure: no DDS, time passed in), built from a Scenario.
 add_library(hfc_agent_lockstep agent_lockstep.cpp)
-target_link_libraries(hfc_agent_lockstep PUBLIC hfc_uav_agent PRIVATE hfc_warnings)
+target_link_libraries(hfc_agent_lockstep PUBLIC hfc_uav_agent hfc_scenario PRIVATE hfc_warnings)
 
 if(HFC_BUILD_DDS)
   add_library(hfc_agent_node agent_node.cpp)

@@ -41,7 +41,7 @@ AgentLockstep::AgentLockstep(const Scenario& s, const Params& p, Outputs& out, S
       created_(now),
       stage_since_(now),
       repair_(p.repair_min, p.repair_max) {
-  agent_.emplace(s, index_, s.initial_state(index_));
+  agent_.emplace(s.agent_params(index_), s.initial_state(index_));
   for (const InNeighbour& nb : neighbours_) {
     const auto it = s.faults.edges.find({nb.index + 1, p.uav_id});
     if (it != s.faults.edges.end()) max_delay_ = std::max(max_delay_, it->second.delay_steps);
@@ -285,7 +285,7 @@ bool AgentLockstep::begin_step(Seconds now, Result& r) {
   if (k != agent_->next_step()) {
     // Re-initialise from the measured state at step k: the virtual agent at the measured position,
     // W_hat = 0 (UavAgent).  The injected decisions of earlier steps are replayed, not repeated.
-    agent_.emplace(s_, index_, st.state, k);
+    agent_.emplace(s_.agent_params(index_), st.state, k);
     start_step_ = k;
     publish_error(false);  // for step k, late for the neighbours (they no longer wait for this UAV)
     last_publish_ = now;

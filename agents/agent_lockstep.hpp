@@ -37,7 +37,7 @@
 
 #include "agents/uav_agent.hpp"
 #include "common/lockstep_protocol.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace hfc::agents {
 

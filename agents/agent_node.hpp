@@ -21,7 +21,7 @@
 
 #include <spdlog/logger.h>
 
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace hfc::agents {
 

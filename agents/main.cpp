@@ -1,11 +1,11 @@
 // hfc_agent --uav N: one UAV's hierarchical formation controller as a DDS process.
-// Exit codes: see common/app/process_main.hpp and docs/configuration.md.
+// Exit codes: see app/process_main.hpp and docs/configuration.md.
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
 
 #include "agents/agent_node.hpp"
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"hfc_agent: one UAV's controller (virtual agent, neural observer, sliding-mode loops) over DDS"};

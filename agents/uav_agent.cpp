@@ -11,12 +11,12 @@ LinkFaults state_link(const FaultsConfig& f, int id, double t_step) {
 }
 }  // namespace
 
-UavAgent::UavAgent(const Scenario& s, int index, const UavState& initial, std::int64_t start_step)
-    : id_(index + 1),
-      controller_(s.controller_params(index), initial, start_step),
-      filter_(index + 1, s.graph->in_neighbours(index), s.faults, s.t_step),
-      state_link_(state_link(s.faults, index + 1, s.t_step)),
-      resync_steps_(static_cast<std::int64_t>(std::floor(s.faults.resync_after / s.t_step + 1e-9))) {}
+UavAgent::UavAgent(const Params& p, const UavState& initial, std::int64_t start_step)
+    : id_(p.controller.uav_id),
+      controller_(p.controller, initial, start_step),
+      filter_(id_, p.in_neighbours, p.faults, p.controller.t_step),
+      state_link_(state_link(p.faults, id_, p.controller.t_step)),
+      resync_steps_(static_cast<std::int64_t>(std::floor(p.faults.resync_after / p.controller.t_step + 1e-9))) {}
 
 UavController::Output UavAgent::step(std::int64_t k, const UavState* measured, bool previous_applied) {
   if (!previous_applied) {

@@ -21,18 +21,25 @@
 //     everything restarts, the virtual agent too (its state died with the process), with W_hat = 0.
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "agents/neighbour_filter.hpp"
 #include "agents/uav_controller.hpp"
 #include "common/fault_model.hpp"
-#include "common/scenario.hpp"
+#include "common/formation_graph.hpp"
 
 namespace hfc::agents {
 
 class UavAgent {
  public:
-  /// index: 0-based UAV index in the scenario; the controller starts at start_step from `initial`.
-  UavAgent(const Scenario& s, int index, const UavState& initial, std::int64_t start_step = 0);
+  struct Params {
+    UavController::Params controller;        ///< its uav_id and t_step are the agent's
+    std::vector<InNeighbour> in_neighbours;  ///< row uav_id - 1 of the graph (Eq 10's a_ij)
+    FaultsConfig faults;                     ///< injected faults (its state link, its in-edges) and resync_after
+  };
+
+  /// The controller starts at start_step from `initial`.
+  UavAgent(const Params& p, const UavState& initial, std::int64_t start_step = 0);
 
   int id() const { return id_; }
   std::int64_t next_step() const { return controller_.next_step(); }

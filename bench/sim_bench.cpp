@@ -8,8 +8,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/app/process_main.hpp"
-#include "common/scenario_loader.hpp"
+#include "app/process_main.hpp"
+#include "scenario/scenario_loader.hpp"
 #include "monitor/run_directory.hpp"
 #include "monitor/run_recorder.hpp"
 #include "sim/swarm_simulation.hpp"

@@ -130,7 +130,7 @@ install(FILES ${HFC_COMPLETIONS} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-compl
 
 # --- The core libraries as a CMake package (find_package(hfc)) ---------------------------------------------
 # The control laws (agents/), the airframe model and the swarm plant (plant/), the shared math (common/),
-# and what they need: the Scenario and its strict YAML loader.  No DDS, spdlog or I/O beyond the loader.
+# and the composition root above them: the Scenario (scenario/) and its strict YAML loader.  No DDS, spdlog or I/O beyond the loader.
 # Imported as hfc::agents_core, hfc::uav_agent, hfc::airframe, hfc::swarm_plant, hfc::common,
 # hfc::scenario, hfc::config.  hfc_warnings and hfc_cxx_standard come along as build settings: the
 # libraries link hfc_warnings privately (LINK_ONLY, so no -Werror reaches a consumer), and
@@ -147,12 +147,12 @@ install(TARGETS ${HFC_EXPORTED_LIBS} hfc_cxx_standard hfc_warnings EXPORT hfcTar
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hfc)
 
 # The public headers of those libraries (what their headers include, and the header-only math they use),
-# under include/hfc so that "common/scenario.hpp" never lands in /usr/include/common.
+# under include/hfc so that "common/uav_state.hpp" never lands in /usr/include/common.
 set(HFC_PUBLIC_HEADERS
   common/airframe_params.hpp common/angle_trig.hpp common/config_error.hpp common/discovery_servers.hpp
   common/eigen_types.hpp common/fault_model.hpp common/formation_graph.hpp common/formation_reference.hpp
-  common/input_gain.hpp common/motor_mixer.hpp common/saturation.hpp common/scenario.hpp common/scenario_loader.hpp
-  common/uav_state.hpp
+  common/input_gain.hpp common/motor_mixer.hpp common/saturation.hpp common/uav_state.hpp common/dds/dds_config.hpp
+  scenario/scenario.hpp scenario/scenario_loader.hpp
   agents/attitude_controller.hpp agents/guidance_law.hpp agents/introduction_function.hpp
   agents/neighbour_filter.hpp agents/neural_observer.hpp agents/position_controller.hpp
   agents/smoothed_differentiator.hpp agents/uav_agent.hpp agents/uav_controller.hpp agents/virtual_agent.hpp

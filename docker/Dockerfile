@@ -21,6 +21,6 @@ USER hfc
 WORKDIR /runs
 # Healthy while the process makes progress: fails when its heartbeat is not rewritten for 5 s, when it
 # failed, when it has completed no step for 10 s while running, or is still starting after 120 s
-# (scripts/hfc_health, common/app/heartbeat.hpp).  A finished process is healthy.
+# (scripts/hfc_health, app/heartbeat.hpp).  A finished process is healthy.
 HEALTHCHECK --interval=5s --timeout=3s --start-period=5s --retries=2 CMD ["hfc_health", "/tmp/hfc.health", "10", "120"]
 CMD ["hfc_sim", "--config", "/usr/local/share/hfc/config/paper.yaml", "--out", "/runs/sim"]

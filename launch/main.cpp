@@ -20,7 +20,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "monitor/run_directory.hpp"
 #include "launch/child_process.hpp"
 #include "launch/discovery_server.hpp"

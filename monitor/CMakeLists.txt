@@ -16,7 +16,7 @@ target_link_libraries(hfc_console PUBLIC hfc_monitor_core PRIVATE ${CURSES_LIBRA
 if(HFC_BUILD_DDS)
   add_library(hfc_monitor_node monitor_node.cpp)
   target_link_libraries(hfc_monitor_node PUBLIC hfc_scenario spdlog::spdlog nlohmann_json::nlohmann_json
-    PRIVATE hfc_recorder hfc_console hfc_config hfc_dds hfc_heartbeat hfc_warnings)
+    PRIVATE hfc_recorder hfc_console hfc_dds hfc_heartbeat hfc_warnings)
   add_executable(hfc_monitor main.cpp)
   target_link_libraries(hfc_monitor PRIVATE hfc_monitor_node hfc_app hfc_recorder hfc_warnings)
   hfc_program(hfc_monitor)

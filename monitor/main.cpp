@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "monitor/monitor_node.hpp"
 #include "monitor/run_directory.hpp"
 

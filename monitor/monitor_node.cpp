@@ -8,14 +8,13 @@
 #include <spdlog/spdlog.h>
 
 #include "common/exit_code.hpp"
-#include "common/app/heartbeat.hpp"
+#include "app/heartbeat.hpp"
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/node_loop.hpp"
 #include "common/dds/protocol_enums.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/take.hpp"
 #include "common/dds/topic_names.hpp"
-#include "common/scenario_loader.hpp"
 #include "idl/hfcPubSubTypes.h"
 #include "monitor/console_view.hpp"
 #include "monitor/fault_report.hpp"

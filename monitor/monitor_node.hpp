@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/logger.h>
 
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace hfc::monitor {
 

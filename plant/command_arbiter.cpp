@@ -8,17 +8,17 @@
 
 namespace hfc::plant {
 
-CommandArbiter::CommandArbiter(const Scenario& s)
-    : f_(s.faults),
-      t_step_(s.t_step),
-      timeout_steps_(static_cast<std::int64_t>(std::floor(s.faults.command_timeout / s.t_step + 1e-9))),
-      n_(s.size()) {
+CommandArbiter::CommandArbiter(const Params& p)
+    : f_(p.faults),
+      t_step_(p.t_step),
+      timeout_steps_(static_cast<std::int64_t>(std::floor(p.faults.command_timeout / p.t_step + 1e-9))),
+      n_(static_cast<int>(p.airframes.size())) {
   for (int i = 0; i < n_; ++i) {
     const int id = i + 1;
     auto it = f_.command_links.find(id);
     links_.push_back(it == f_.command_links.end() ? LinkFaults()
-                                                  : LinkFaults(it->second, f_.seed, command_stream(id), s.t_step));
-    const auto& a = s.uavs[static_cast<size_t>(i)].airframe;
+                                                  : LinkFaults(it->second, f_.seed, command_stream(id), p.t_step));
+    const AirframeParams& a = p.airframes[static_cast<size_t>(i)];
     const Vec4 hover = Vec4::Constant(a.mass * a.gravity / 4.0);
     last_.push_back(hover);  // before any command: hold the hover split
     last_step_.push_back(0);

@@ -17,8 +17,8 @@
 
 #include "common/eigen_types.hpp"
 #include "common/fault_model.hpp"
+#include "common/airframe_params.hpp"
 #include "common/uav_state.hpp"
-#include "common/scenario.hpp"
 
 namespace hfc::plant {
 
@@ -30,7 +30,13 @@ class CommandArbiter {
   static constexpr int kRejectReasons = kCommandRejectReasons;
   static const char* name(Reject r) { return reject_name(r); }
 
-  explicit CommandArbiter(const Scenario& s);
+  struct Params {
+    double t_step = 1e-3;                  ///< control period [s]
+    FaultsConfig faults;                   ///< command links, command_timeout, failsafe, max_motor_force
+    std::vector<AirframeParams> airframes; ///< UAV i + 1's: its hover split and the kLevel failsafe
+  };
+
+  explicit CommandArbiter(const Params& p);
 
   /// Validates a command sample (uav_id 1-based) against the step the plant is at.
   Reject validate(int uav_id, std::int64_t step, const Vec4& motor_forces, std::int64_t current_step) const;

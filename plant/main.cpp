@@ -1,8 +1,8 @@
 // hfc_plant: every airframe of the scenario (Eq 1) as one DDS process.
-// Exit codes: see common/app/process_main.hpp and docs/configuration.md.
+// Exit codes: see app/process_main.hpp and docs/configuration.md.
 #include <CLI/CLI.hpp>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "plant/plant_node.hpp"
 
 int main(int argc, char** argv) {

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "common/lockstep_protocol.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "plant/command_arbiter.hpp"
 #include "plant/swarm_plant.hpp"
 

@@ -12,7 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/exit_code.hpp"
-#include "common/app/heartbeat.hpp"
+#include "app/heartbeat.hpp"
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/node_loop.hpp"
 #include "common/dds/protocol_enums.hpp"

@@ -14,7 +14,7 @@
 
 #include <spdlog/logger.h>
 
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace hfc::plant {
 

@@ -2,12 +2,11 @@
 
 namespace hfc::plant {
 
-SwarmPlant::SwarmPlant(const Scenario& scenario)
-    : t_step_(scenario.t_step) {
-  for (int i = 0; i < scenario.size(); ++i) {
-    const UavConfig& u = scenario.uavs[static_cast<size_t>(i)];
-    airframes_.emplace_back(u.airframe, Disturbance(scenario.disturbance, u.id), scenario.t_step, scenario.plant_substeps);
-    states_.push_back(scenario.initial_state(i));
+SwarmPlant::SwarmPlant(const Params& p)
+    : t_step_(p.t_step) {
+  for (const Uav& u : p.uavs) {
+    airframes_.emplace_back(u.airframe, Disturbance(p.disturbance, u.id), p.t_step, p.substeps);
+    states_.push_back(u.initial);
   }
   next_ = states_;
 }

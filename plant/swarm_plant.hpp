@@ -5,14 +5,28 @@
 #include <span>
 #include <vector>
 
-#include "common/scenario.hpp"
+#include "common/airframe_params.hpp"
+#include "common/uav_state.hpp"
 #include "plant/airframe.hpp"
+#include "plant/disturbance.hpp"
 
 namespace hfc::plant {
 
 class SwarmPlant {
  public:
-  explicit SwarmPlant(const Scenario& scenario);
+  struct Uav {
+    int id = 1;                  ///< 1-based; seeds its disturbance (Section 4)
+    AirframeParams airframe;     ///< Table 2
+    UavState initial;            ///< its state at step 0
+  };
+  struct Params {
+    double t_step = 1e-3;        ///< control period [s]; motor forces are held over it
+    int substeps = 1;            ///< RK4 sub-steps per control step
+    Disturbance::Params disturbance;
+    std::vector<Uav> uavs;
+  };
+
+  explicit SwarmPlant(const Params& p);
 
   int size() const { return static_cast<int>(airframes_.size()); }
   std::int64_t step_index() const { return k_; }

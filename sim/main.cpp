@@ -12,7 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "monitor/run_directory.hpp"
 #include "monitor/run_recorder.hpp"
 #include "sim/swarm_simulation.hpp"

@@ -34,10 +34,10 @@ monitor::UavStatus status_of(plant::CommandMode m) {
 }
 
 SwarmSimulation::SwarmSimulation(const Scenario& scenario)
-    : scenario_(scenario), plant_(scenario), arbiter_(scenario) {
+    : scenario_(scenario), plant_(scenario.plant_params()), arbiter_(scenario.arbiter_params()) {
   for (const auto& [edge, spec] : scenario.faults.edges)
     history_depth_ = std::max(history_depth_, spec.delay_steps + 1);
-  for (int i = 0; i < scenario.size(); ++i) agents_.emplace_back(scenario, i, scenario.initial_state(i));
+  for (int i = 0; i < scenario.size(); ++i) agents_.emplace_back(scenario.agent_params(i), scenario.initial_state(i));
   history_.resize(agents_.size());
   applied_.resize(agents_.size(), Vec4::Zero());
   fresh_.resize(agents_.size(), 1);

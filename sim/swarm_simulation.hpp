@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "agents/uav_agent.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "monitor/fault_report.hpp"
 #include "monitor/record_builder.hpp"
 #include "monitor/uav_record.hpp"

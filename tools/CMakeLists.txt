@@ -16,7 +16,7 @@ endif()
 
 # hfc_scenario: a scenario for N UAVs that extends config/paper.yaml.  Its pure part (formation, graph
 # and Lemma 1, airframes, initial positions, the YAML text); the program's target is hfc_scenario_program,
-# since hfc_scenario is the Scenario library's (common/).
+# since hfc_scenario is the Scenario library's (scenario/).
 add_library(hfc_scenario_generator scenario_generator.cpp)
 target_include_directories(hfc_scenario_generator PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfc_scenario_generator PUBLIC hfc_common PRIVATE hfc_warnings)

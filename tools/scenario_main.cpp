@@ -15,8 +15,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/app/process_main.hpp"
-#include "common/scenario_loader.hpp"
+#include "app/process_main.hpp"
+#include "scenario/scenario_loader.hpp"
 #include "tools/scenario_generator.hpp"
 
 namespace {

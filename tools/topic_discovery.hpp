@@ -7,7 +7,7 @@
 #include <mutex>
 
 #include "common/dds/participant.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "tools/topic_table.hpp"
 
 namespace hfc::tools {

@@ -20,7 +20,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "tools/rate_meter.hpp"
 #include "tools/topic_catalog.hpp"
 #include "tools/topic_discovery.hpp"

@@ -10,7 +10,7 @@
 #include <optional>
 
 #include "common/dds/participant.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 #include "tools/sample_record.hpp"
 #include "tools/topic_catalog.hpp"
 

@@ -16,7 +16,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
-#include "common/scenario.hpp"
+#include "common/dds/dds_config.hpp"
 
 namespace hfc::dds {
 

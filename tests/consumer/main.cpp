@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "agents/uav_agent.hpp"
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 #include "plant/swarm_plant.hpp"
 
 namespace {
@@ -24,9 +24,9 @@ int main(int argc, char** argv) {
   const std::string path = argc > 1 ? argv[1] : std::string(HFC_DATA_DIR) + "/config/paper.yaml";
   try {
     const hfc::Scenario s = hfc::load_scenario(path);
-    hfc::plant::SwarmPlant plant(s);
+    hfc::plant::SwarmPlant plant(s.plant_params());
     std::vector<hfc::agents::UavAgent> agents;
-    for (int i = 0; i < s.size(); ++i) agents.emplace_back(s, i, s.initial_state(i));
+    for (int i = 0; i < s.size(); ++i) agents.emplace_back(s.agent_params(i), s.initial_state(i));
     std::vector<hfc::agents::VirtualError> errors;
     for (const auto& a : agents) errors.push_back(a.virtual_error());
     std::vector<hfc::Vec4> forces;

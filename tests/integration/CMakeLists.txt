@@ -12,6 +12,9 @@ set_tests_properties(hfc_sim_cli PROPERTIES LABELS "integration;fast" TIMEOUT 12
 add_test(NAME bad_input COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input_test.py ${PROJECT_BINARY_DIR}/bin
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(bad_input PROPERTIES LABELS "integration;fast" TIMEOUT 300)
+if(NOT HFC_BUILD_DDS)
+  set_tests_properties(bad_input PROPERTIES ENVIRONMENT HFC_WITHOUT_DDS=1)
+endif()
 
 # The multi-process DDS swarm, end to end: each test on its own DDS domain, in a private /dev/shm.
 if(HFC_BUILD_DDS)

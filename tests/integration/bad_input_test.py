@@ -22,7 +22,18 @@ import time
 
 BIN, SRC = sys.argv[1], os.path.abspath(sys.argv[2])
 PAPER = os.path.join(SRC, "config", "paper.yaml")
-PROGRAMS = [["hfc_sim"], ["hfc_plant"], ["hfc_agent", "--uav", "1"], ["hfc_monitor"], ["hfc_launch"]]
+# A build without DDS (HFC_BUILD_DDS=OFF: the sanitizer tier of scripts/test) has hfc_sim and the tools
+# only.  With HFC_WITHOUT_DDS=1, the DDS programs' cases are left out and the others run as always.
+WITHOUT_DDS = os.environ.get("HFC_WITHOUT_DDS") == "1"
+DDS_PROGRAMS = {"hfc_plant", "hfc_agent", "hfc_monitor", "hfc_launch", "hfc_bench_roundtrip", "hfc_hostile"}
+
+
+def built(progs):
+    """progs (program names, or argument lists starting with one) without those this build lacks."""
+    return [p for p in progs if not (WITHOUT_DDS and (p if isinstance(p, str) else p[0]) in DDS_PROGRAMS)]
+
+
+PROGRAMS = built([["hfc_sim"], ["hfc_plant"], ["hfc_agent", "--uav", "1"], ["hfc_monitor"], ["hfc_launch"]])
 
 
 class Fail(Exception):
@@ -138,16 +149,17 @@ def command_line_numbers(tmp):
                      "--print-config"])
     check(code == 0 and "eta1: 7" in out and "mass: 2.5" in out, "--set then --print-config:\n" + out[-1500:])
     # Programs that validate their own flags: exit 2, not CLI11's 105 or garbage with exit 0.
-    for args, needle in [(["hfc_bench_roundtrip", "--config", PAPER, "--role", "bogus"], "--role"),
-                         (["hfc_bench_sim", "--config", PAPER, "--repeat", "0"], "--repeat"),
-                         (["hfc_sim", "--config", PAPER, "--variant", "fast"], "--variant"),
-                         (["hfc_monitor", "--config", PAPER, "--line-period", "0"], "--line-period")]:
+    for args, needle in [(a, n) for a, n in [(["hfc_bench_roundtrip", "--config", PAPER, "--role", "bogus"], "--role"),
+                                             (["hfc_bench_sim", "--config", PAPER, "--repeat", "0"], "--repeat"),
+                                             (["hfc_sim", "--config", PAPER, "--variant", "fast"], "--variant"),
+                                             (["hfc_monitor", "--config", PAPER, "--line-period", "0"], "--line-period")]
+                         if built([a])]:
         code, out = run(args)
         check(code == 2 and needle in out, "%s: exit %s\n%s" % (" ".join(args[:3]), code, out[-800:]))
-    for prog in PROGRAMS + [["hfc_bench_sim"], ["hfc_bench_roundtrip"], ["hfc_hostile"]]:
+    for prog in PROGRAMS + built([["hfc_bench_sim"], ["hfc_bench_roundtrip"], ["hfc_hostile"]]):
         code, out = run(prog[:1] + ["--version"])
         check(code == 0 and "0.1.0" in out, "%s --version: %s %s" % (prog[0], code, out))
-    for prog in ("hfc_monitor", "hfc_hostile"):
+    for prog in built(["hfc_monitor", "hfc_hostile"]):
         code, out = run([prog, "--help"])
         check(code == 0 and "pace steps to wall time" not in out, "%s --help claims to pace:\n%s" % (prog, out))
 
@@ -169,7 +181,7 @@ def out_holds_the_config(tmp):
     os.makedirs(d)
     cfg = write(os.path.join(d, "config.yaml"), paper())
     before = open(cfg).read()
-    for prog in (["hfc_sim"], ["hfc_monitor"], ["hfc_launch"]):
+    for prog in built([["hfc_sim"], ["hfc_monitor"], ["hfc_launch"]]):
         expect_refused(prog + ["--config", cfg, "--duration", "1", "--out", d, "--overwrite"],
                        "a configuration file this run reads", prog[0])
     check(open(cfg).read() == before, "the configuration was changed")
@@ -190,7 +202,8 @@ def reused_run_directory(tmp):
     write(os.path.join(out, "notes.txt"), "mine")
     first = json.load(open(os.path.join(out, "summary.json")))
     expect_refused(["hfc_sim", "--config", PAPER, "--duration", "2", "--out", out], "holds an earlier run", "reuse")
-    expect_refused(["hfc_monitor", "--config", PAPER, "--out", out], "holds an earlier run", "monitor reuse")
+    for prog in built(["hfc_monitor"]):
+        expect_refused([prog, "--config", PAPER, "--out", out], "holds an earlier run", "monitor reuse")
     check(json.load(open(os.path.join(out, "summary.json"))) == first, "a refused run touched the old files")
     code, text = run(["hfc_sim", "--config", PAPER, "--duration", "2", "--out", out, "--overwrite", "--quiet"])
     check(code == 0, text)
@@ -200,13 +213,13 @@ def reused_run_directory(tmp):
     check(s["steps"] == 2000 and s["completed"], "after --overwrite: %s steps" % s["steps"])
     # Output that is a file, or cannot be created: exit 2 with the reason (hfc_monitor aborted, 134).
     f = write(os.path.join(tmp, "afile"), "x")
-    for prog in (["hfc_sim"], ["hfc_monitor"]):
+    for prog in built([["hfc_sim"], ["hfc_monitor"]]):
         expect_refused(prog + ["--config", PAPER, "--out", f], "exists and is not a directory", prog[0] + " file")
         expect_refused(prog + ["--config", PAPER, "--out", "/proc/hfc_x"], "--out: cannot create /proc/hfc_x",
                        prog[0] + " /proc")
     # An invalid configuration creates no output tree (hfc_monitor created it first).
     bad = write(os.path.join(tmp, "bad.yaml"), paper().replace("mass: 2.08", "mass: -1"))
-    for prog in (["hfc_sim"], ["hfc_monitor"], ["hfc_launch"]):
+    for prog in built([["hfc_sim"], ["hfc_monitor"], ["hfc_launch"]]):
         o = os.path.join(tmp, "never_" + prog[0])
         expect_refused(prog + ["--config", bad, "--out", o], "uavs[0].mass: must be > 0", prog[0] + " bad config")
         check(not os.path.exists(o), "%s created %s for an invalid configuration" % (prog[0], o))
@@ -314,6 +327,9 @@ def main():
     failed = 0
     for case in CASES:
         if wanted and case.__name__ not in wanted:
+            continue
+        if WITHOUT_DDS and case in (launch_forwards_exactly,):
+            print("skip %s (no DDS programs in this build)" % case.__name__)
             continue
         tmp = tempfile.mkdtemp(prefix="hfc_bad_input_")
         t0 = time.time()

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 #include "monitor/run_summary.hpp"
 #include "sim/swarm_simulation.hpp"
 

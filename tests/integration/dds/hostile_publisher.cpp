@@ -19,7 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 #include "common/dds/participant.hpp"
 #include "common/dds/topic_names.hpp"
 #include "common/dds/write.hpp"

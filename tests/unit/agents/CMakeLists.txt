@@ -3,7 +3,7 @@ hfc_unit_test(hfc_agents_test
           introduction_function_test.cpp guidance_law_test.cpp position_controller_test.cpp
           attitude_controller_test.cpp uav_controller_test.cpp neighbour_filter_test.cpp
   LIBS hfc_agents_core)
-# UavAgent takes a whole Scenario: it is tested on config/paper.yaml.
+# UavAgent is tested on config/paper.yaml's agents (Scenario::agent_params).
 hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_uav_agent hfc_config)
 # The agent's side of the lockstep protocol, with a fake clock.
 hfc_unit_test(hfc_agent_lockstep_test SOURCES agent_lockstep_test.cpp LIBS hfc_agent_lockstep hfc_config)

@@ -8,7 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::agents {
 namespace {
@@ -158,7 +158,7 @@ TEST_F(AgentLockstepTest, AStepWaitsForTheNeighbourThenPublishesCommandAndNextEr
 TEST_F(AgentLockstepTest, TheSameCommandsAsTheControllerRunAlone) {
   // The machine adds no math: UavAgent fed the same inputs gives the same motor forces.
   ready();
-  UavAgent reference(s, 1, s.initial_state(1));
+  UavAgent reference(s.agent_params(1), s.initial_state(1));
   for (std::int64_t k = 0; k < 5; ++k) {
     fly(k);
     auto& f = reference.neighbours();

@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::agents {
 namespace {
@@ -45,7 +45,7 @@ UavController::Output step_both(UavAgent& agent, UavController& shadow, std::int
 
 TEST(UavAgent, StartsAsItsControllerWithTheScenarioParameters) {
   const Scenario s = paper();
-  const UavAgent agent(s, kUav3, s.initial_state(kUav3));
+  const UavAgent agent(s.agent_params(kUav3), s.initial_state(kUav3));
   EXPECT_EQ(agent.id(), 3);
   EXPECT_EQ(agent.next_step(), 0);
   EXPECT_EQ(agent.controller().params().uav_id, 3);
@@ -62,7 +62,7 @@ TEST(UavAgent, LostMeasurementIsReplacedByTheObserverPrediction) {
   // flies exactly as the controller does on predicted_state(), and counts one predicted step.
   const Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   UavController shadow(s.controller_params(kUav3), x0);
   step_both(agent, shadow, 0, &x0);
   const UavState predicted = agent.controller().predicted_state();
@@ -84,7 +84,7 @@ TEST(UavAgent, GapOfResyncAfterRestartsTheControllerFromTheMeasurement) {
   const Scenario s = paper();
   ASSERT_EQ(s.faults.resync_after, 1.0);
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   UavController shadow(s.controller_params(kUav3), x0);
   for (std::int64_t k = 0; k < 10; ++k) step_both(agent, shadow, k, &x0);
   for (std::int64_t k = 10; k < 1010; ++k) step_both(agent, shadow, k, nullptr);
@@ -116,7 +116,7 @@ TEST(UavAgent, ShortGapIsBridgedWithoutRestart) {
   // running controller, which is not restarted.
   const Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   UavController shadow(s.controller_params(kUav3), x0);
   for (std::int64_t k = 0; k < 10; ++k) step_both(agent, shadow, k, &x0);
   for (std::int64_t k = 10; k < 1009; ++k) step_both(agent, shadow, k, nullptr);
@@ -136,7 +136,7 @@ TEST(UavAgent, ShortGapIsBridgedWithoutRestart) {
 TEST(UavAgent, NonFiniteMeasurementAfterAGapNeitherRestartsNorAdvances) {
   const Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   for (std::int64_t k = 0; k < 1000; ++k) ASSERT_TRUE(agent.step(k, nullptr).valid);
   UavState bad = x0;
   bad.x(0) = std::numeric_limits<double>::quiet_NaN();
@@ -158,7 +158,7 @@ TEST(UavAgent, CommandGapOfResyncAfterRestartsAtTheFirstAppliedCommand) {
   // the last command was applied, Then the controller restarts from that measurement.
   const Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   for (std::int64_t k = 0; k < 10; ++k) ASSERT_TRUE(agent.step(k, &x0).valid);
   for (std::int64_t k = 10; k < 1010; ++k) ASSERT_TRUE(agent.step(k, &x0, false).valid);
   EXPECT_EQ(agent.counts().unapplied_steps, 1000u);
@@ -174,7 +174,7 @@ TEST(UavAgent, CommandGapOfResyncAfterRestartsAtTheFirstAppliedCommand) {
 TEST(UavAgent, ShortCommandGapDoesNotRestart) {
   const Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent agent(s, kUav3, x0);
+  UavAgent agent(s.agent_params(kUav3), x0);
   UavController shadow(s.controller_params(kUav3), x0);
   for (std::int64_t k = 0; k < 10; ++k) step_both(agent, shadow, k, &x0);
   for (std::int64_t k = 10; k < 1009; ++k) {
@@ -191,8 +191,8 @@ TEST(UavAgent, DecidesStateLossFromTheScenarioFaults) {
   // Given UAV 3's state link blacked out over [10, 12) s, Then exactly steps 10000..11999 are lost.
   Scenario s = paper();
   s.faults.state_links[3].blackouts = {{10.0, 12.0}};
-  UavAgent agent3(s, kUav3, s.initial_state(kUav3));
-  UavAgent agent4(s, 3, s.initial_state(3));
+  UavAgent agent3(s.agent_params(kUav3), s.initial_state(kUav3));
+  UavAgent agent4(s.agent_params(3), s.initial_state(3));
   std::int64_t lost = 0;
   for (std::int64_t k = 0; k < 13000; ++k) {
     const bool d = agent3.state_dropped(k);
@@ -210,13 +210,13 @@ TEST(UavAgent, ClipsMotorForcesAtTheScenarioActuatorLimit) {
   // clipped to 4 N, flagged, and thrust and torques are those of the clipped forces (Eq 2).
   Scenario s = paper();
   const UavState x0 = s.initial_state(kUav3);
-  UavAgent free(s, kUav3, x0);
+  UavAgent free(s.agent_params(kUav3), x0);
   const auto unclipped = free.step(0, &x0);
   ASSERT_TRUE(unclipped.valid);
   EXPECT_FALSE(unclipped.diag.motor_clipped);
   ASSERT_GT(unclipped.motor_forces.minCoeff(), 4.0);
   s.faults.max_motor_force = 4.0;
-  UavAgent limited(s, kUav3, x0);
+  UavAgent limited(s.agent_params(kUav3), x0);
   const auto out = limited.step(0, &x0);
   ASSERT_TRUE(out.valid);
   EXPECT_TRUE(out.diag.motor_clipped);

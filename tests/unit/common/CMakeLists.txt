@@ -1,6 +1,4 @@
 hfc_unit_test(hfc_common_test
   SOURCES saturation_test.cpp formation_graph_test.cpp formation_reference_test.cpp motor_mixer_test.cpp
-          input_gain_test.cpp angle_trig_test.cpp fault_model_test.cpp
+          input_gain_test.cpp angle_trig_test.cpp fault_model_test.cpp discovery_servers_test.cpp
   LIBS hfc_common)
-hfc_unit_test(hfc_discovery_servers_test SOURCES discovery_servers_test.cpp LIBS hfc_scenario)
-hfc_unit_test(hfc_scenario_loader_test SOURCES scenario_loader_test.cpp scenario_loader_fuzz_test.cpp LIBS hfc_config)

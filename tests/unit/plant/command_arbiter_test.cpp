@@ -9,25 +9,26 @@
 
 #include "common/input_gain.hpp"
 #include "common/motor_mixer.hpp"
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::plant {
 namespace {
 
 using Reject = CommandArbiter::Reject;
 
-Scenario paper() { return load_scenario(std::string(HFC_SOURCE_DIR) + "/config/paper.yaml"); }
+// The paper scenario's arbiter: Table 2's airframes, no faults.
+CommandArbiter::Params paper() { return load_scenario(std::string(HFC_SOURCE_DIR) + "/config/paper.yaml").arbiter_params(); }
 
 const Vec4 kCommand(5.0, 5.5, 4.5, 5.2);  // a plausible command [N]
 
 /// m g / 4 of UAV `index` (0-based).
-Vec4 hover_split(const Scenario& s, int index) {
-  const auto& a = s.uavs[static_cast<size_t>(index)].airframe;
+Vec4 hover_split(const CommandArbiter::Params& s, int index) {
+  const auto& a = s.airframes[static_cast<size_t>(index)];
   return Vec4::Constant(a.mass * a.gravity / 4.0);
 }
 
 TEST(CommandArbiter, AcceptsAValidCommandForTheCurrentStep) {
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   const CommandArbiter a(s);
   EXPECT_EQ(a.validate(1, 7, kCommand, 7), Reject::kNone);
   EXPECT_EQ(a.validate(6, 7, kCommand, 7), Reject::kNone);
@@ -36,7 +37,7 @@ TEST(CommandArbiter, AcceptsAValidCommandForTheCurrentStep) {
 }
 
 TEST(CommandArbiter, RejectsEachInvalidCommandWithItsReason) {
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   const CommandArbiter a(s);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -52,7 +53,7 @@ TEST(CommandArbiter, RejectsEachInvalidCommandWithItsReason) {
 }
 
 TEST(CommandArbiter, ForceLimitFollowsTheScenario) {
-  Scenario s = paper();
+  CommandArbiter::Params s = paper();
   s.faults.max_motor_force = 6.0;
   const CommandArbiter a(s);
   EXPECT_EQ(a.validate(1, 0, Vec4::Constant(6.0), 0), Reject::kNone);
@@ -60,7 +61,7 @@ TEST(CommandArbiter, ForceLimitFollowsTheScenario) {
 }
 
 TEST(CommandArbiter, CountsRejectionsByReasonAndNamesThem) {
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   CommandArbiter a(s);
   a.count_reject(Reject::kPastStep);
   a.count_reject(Reject::kPastStep);
@@ -78,7 +79,7 @@ TEST(CommandArbiter, CountsRejectionsByReasonAndNamesThem) {
 }
 
 TEST(CommandArbiter, AppliesAFreshCommandAsIs) {
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   CommandArbiter a(s);
   const auto r = a.resolve(0, 0, &kCommand);
   EXPECT_EQ(r.mode, CommandMode::kFresh);
@@ -90,7 +91,7 @@ TEST(CommandArbiter, AppliesAFreshCommandAsIs) {
 TEST(CommandArbiter, HoldsTheHoverSplitBeforeTheFirstCommand) {
   // Given no command yet, Then each motor carries m g / 4 of that UAV (Table 2: UAV 3 has m = 2.11 kg),
   // which is thrust m g and zero torque through Eq (2).
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   CommandArbiter a(s);
   const auto r = a.resolve(2, 0, nullptr);
   EXPECT_EQ(r.mode, CommandMode::kHeld);
@@ -105,7 +106,7 @@ TEST(CommandArbiter, HoldsTheHoverSplitBeforeTheFirstCommand) {
 TEST(CommandArbiter, HoldsTheLastCommandUntilTheTimeoutThenHovers) {
   // Given command_timeout = 1 s (1000 steps) and a last command at step 100, Then it is held for steps
   // 101..1100 and the hover failsafe is applied from step 1101.
-  Scenario s = paper();
+  CommandArbiter::Params s = paper();
   ASSERT_EQ(s.faults.command_timeout, 1.0);
   s.faults.failsafe = Failsafe::kHover;
   CommandArbiter a(s);
@@ -133,7 +134,7 @@ TEST(CommandArbiter, HoldsTheLastCommandUntilTheTimeoutThenHovers) {
 TEST(CommandArbiter, CutFailsafeZeroesEveryMotorAfterTheTimeout) {
   // Given failsafe cut and command_timeout = 0.5 s (500 steps), Then with no command at all the hover split
   // is held for steps 0..500 and every motor is cut from step 501.
-  Scenario s = paper();
+  CommandArbiter::Params s = paper();
   s.faults.failsafe = Failsafe::kCutMotors;
   s.faults.command_timeout = 0.5;
   CommandArbiter a(s);
@@ -153,9 +154,9 @@ TEST(CommandArbiter, LevelFailsafeIsTheDefaultAndStabilisesTheAirframe) {
   // Given the default failsafe (kLevel) and no command for longer than command_timeout, Then the
   // forces come from a PD on the Euler angles and rates (4 rad/s, critically damped) and an altitude
   // hold m (g - v_z) / (cos phi cos theta), through the inverse of Eq (2).
-  const Scenario s = paper();
+  const CommandArbiter::Params s = paper();
   ASSERT_EQ(s.faults.failsafe, Failsafe::kLevel);
-  const auto& af = s.uavs[1].airframe;
+  const auto& af = s.airframes[1];
   CommandArbiter a(s);
   for (std::int64_t k = 0; k <= 1000; ++k) ASSERT_EQ(a.resolve(1, k, nullptr).mode, CommandMode::kHeld);
   // Level and at rest: exactly the hover split.
@@ -180,7 +181,7 @@ TEST(CommandArbiter, LevelFailsafeIsTheDefaultAndStabilisesTheAirframe) {
 }
 
 TEST(CommandArbiter, LevelFailsafeStaysWithinTheMotorLimit) {
-  Scenario s = paper();
+  CommandArbiter::Params s = paper();
   s.faults.max_motor_force = 6.0;
   CommandArbiter a(s);
   for (std::int64_t k = 0; k <= 1000; ++k) a.resolve(0, k, nullptr);
@@ -195,7 +196,7 @@ TEST(CommandArbiter, LevelFailsafeStaysWithinTheMotorLimit) {
 
 TEST(CommandArbiter, DecidesInjectedCommandLossPerUav) {
   // Given a command blackout [5, 6) s on UAV 4 only, Then its commands of steps 5000..5999 are lost.
-  Scenario s = paper();
+  CommandArbiter::Params s = paper();
   s.faults.command_links[4].blackouts = {{5.0, 6.0}};
   CommandArbiter a(s);
   std::int64_t lost = 0;

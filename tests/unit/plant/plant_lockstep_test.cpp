@@ -7,7 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::plant {
 namespace {

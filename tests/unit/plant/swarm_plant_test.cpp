@@ -2,14 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::plant {
 namespace {
 
 TEST(SwarmPlant, StartsAtTheConfiguredPositionsAndRefusesNonFiniteCommands) {
   const Scenario s = load_scenario(std::string(HFC_SOURCE_DIR) + "/config/paper.yaml");
-  SwarmPlant plant(s);
+  SwarmPlant plant(s.plant_params());
   ASSERT_EQ(plant.size(), 6);
   EXPECT_EQ(plant.state(0).position(), Vec3(4, 1, 0));
   EXPECT_EQ(plant.state(2).position(), Vec3(-2, -4, 0));

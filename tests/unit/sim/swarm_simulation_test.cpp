@@ -6,7 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/saturation.hpp"
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::sim {
 namespace {

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "common/config_error.hpp"
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 namespace hfc {
 
@@ -49,6 +49,5 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
 
 /// "tsc" / "toc" -> Variant; nullopt otherwise.
 std::optional<agents::Variant> parse_variant(const std::string& name);
-const char* variant_name(agents::Variant v);
 
 }  // namespace hfc

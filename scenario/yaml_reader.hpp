@@ -97,10 +97,7 @@ class YamlMap {
   template <typename E>
   void read_enum(const std::string& key, E& out, const std::map<std::string, E>& choices, bool required = false) {
     std::string s;
-    if (!has(key)) {
-      if (required) missing(key);
-      return;
-    }
+    if (!take(key, required)) return;
     read(key, s);
     auto it = choices.find(s);
     if (it != choices.end()) {
@@ -128,7 +125,13 @@ class YamlMap {
   }
 
  private:
-  void missing(const std::string& key) { problems_.add(key_path(key), "is required"); }
+  /// Marks `key` read; true when it is present (absent and required: reports "is required").
+  bool take(const std::string& key, bool required) {
+    used_.insert(key);
+    if (has(key)) return true;
+    if (required) problems_.add(key_path(key), "is required");
+    return false;
+  }
   std::optional<double> number(const YAML::Node& n, const std::string& key_for_message);
 
   YAML::Node node_;

@@ -1,4 +1,4 @@
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 #include <filesystem>
 #include <fstream>

@@ -20,7 +20,7 @@
 #include <spdlog/logger.h>
 
 #include "common/exit_code.hpp"
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc::app {
 

@@ -1,4 +1,4 @@
-#include "common/app/heartbeat.hpp"
+#include "app/heartbeat.hpp"
 
 #include <chrono>
 #include <cstdio>

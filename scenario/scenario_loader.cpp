@@ -1,4 +1,4 @@
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "common/discovery_servers.hpp"
-#include "common/yaml_reader.hpp"
+#include "scenario/yaml_reader.hpp"
 
 namespace hfc {
 namespace {
@@ -550,7 +550,6 @@ std::optional<agents::Variant> parse_variant(const std::string& name) {
   return std::nullopt;
 }
 
-const char* variant_name(agents::Variant v) { return v == agents::Variant::kTsc ? "tsc" : "toc"; }
 
 Scenario load_scenario(const std::string& path, const ScenarioOverrides& overrides) {
   return parse_scenario(read_config_file(path, path), path, overrides);

@@ -1,4 +1,4 @@
-#include "common/scenario.hpp"
+#include "scenario/scenario.hpp"
 
 #include <cmath>
 
@@ -27,6 +27,29 @@ agents::UavController::Params Scenario::controller_params(int index) const {
   p.max_motor_force = faults.max_motor_force;
   return p;
 }
+
+agents::UavAgent::Params Scenario::agent_params(int index) const {
+  return {controller_params(index), graph->in_neighbours(index), faults};
+}
+
+plant::SwarmPlant::Params Scenario::plant_params() const {
+  plant::SwarmPlant::Params p;
+  p.t_step = t_step;
+  p.substeps = plant_substeps;
+  p.disturbance = disturbance;
+  for (int i = 0; i < size(); ++i) p.uavs.push_back({uavs[static_cast<size_t>(i)].id, uavs[static_cast<size_t>(i)].airframe, initial_state(i)});
+  return p;
+}
+
+plant::CommandArbiter::Params Scenario::arbiter_params() const {
+  plant::CommandArbiter::Params p;
+  p.t_step = t_step;
+  p.faults = faults;
+  for (const UavConfig& u : uavs) p.airframes.push_back(u.airframe);
+  return p;
+}
+
+const char* variant_name(agents::Variant v) { return v == agents::Variant::kTsc ? "tsc" : "toc"; }
 
 UavState Scenario::initial_state(int index) const {
   UavState s;

@@ -12,7 +12,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/scenario_loader.hpp"
+#include "scenario/scenario_loader.hpp"
 
 namespace hfc {
 namespace {

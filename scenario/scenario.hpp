@@ -7,12 +7,16 @@
 #include <string>
 #include <vector>
 
+#include "agents/uav_agent.hpp"
 #include "agents/uav_controller.hpp"
 #include "common/airframe_params.hpp"
+#include "common/dds/dds_config.hpp"
 #include "common/fault_model.hpp"
 #include "common/formation_graph.hpp"
 #include "common/formation_reference.hpp"
+#include "plant/command_arbiter.hpp"
 #include "plant/disturbance.hpp"
+#include "plant/swarm_plant.hpp"
 
 namespace hfc {
 
@@ -21,32 +25,6 @@ struct UavConfig {
   AirframeParams airframe;
   Vec3 initial_position = Vec3::Zero();    ///< [m]; every other initial state is zero
   Vec3 formation_offset = Vec3::Zero();    ///< d_i [m] added to the Eq (46) reference (not in paper)
-};
-
-/// How the processes talk (the DDS runner only; hfc_sim ignores it).
-struct DdsConfig {
-  int domain = 0;                     ///< DDS domain id, 0..232
-  std::string profiles_file;          ///< Fast DDS XML profiles, absolute (resolved against the config file)
-  std::string transport = "shm";      ///< "shm" | "udp": selects participant profile hfc_<transport>
-  double ready_timeout = 30.0;        ///< [s] the plant waits this long for every agent to be ready
-  double step_timeout = 10.0;         ///< [s] a lockstep wait longer than this is an error
-  bool realtime = false;              ///< pace steps to wall time instead of lockstep
-  double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
-  double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
-  double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
-  /// [s] an agent that, once flying, gets no state from the plant, or only states saying its commands
-  /// do not arrive (UavState.agent_lost), for this long rebuilds its DDS participant and rejoins as a
-  /// restarted agent would; >= 1.5 x step_timeout (default 2 x step_timeout).
-  double rebuild_after = 20.0;
-  /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
-  /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.
-  std::string address = "127.0.0.1";
-  // Simple discovery across hosts lists every host's address in env HFC_DDS_PEERS (comma-separated):
-  // they replace the profile's unicast initial peers.
-  /// UDP only: Fast DDS discovery servers, "IP[:PORT]" (port 11811 by default), ';'-separated, the
-  /// position being the server id (Fast DDS's ROS_DISCOVERY_SERVER convention; env ROS_DISCOVERY_SERVER
-  /// overrides).  Empty: simple discovery over unicast initial peers.
-  std::string discovery_server;
 };
 
 /// Sizes beyond which a run cannot finish in reasonable time or space; the loader refuses them and
@@ -96,10 +74,20 @@ struct Scenario {
   int size() const { return static_cast<int>(uavs.size()); }
   std::int64_t total_steps() const;
 
+  // The composition root: each class's own parameters, from this scenario.
   /// The controller parameters of UAV `index` (0-based).
   agents::UavController::Params controller_params(int index) const;
+  /// UAV `index`'s agent: its controller, in-neighbours and faults.
+  agents::UavAgent::Params agent_params(int index) const;
+  /// Every airframe, its disturbance and its initial state.
+  plant::SwarmPlant::Params plant_params() const;
+  /// The plant's command policy: command links, timeout, failsafe and the airframes it hovers.
+  plant::CommandArbiter::Params arbiter_params() const;
   /// The initial measured state of UAV `index` (0-based): position set, all else zero.
   UavState initial_state(int index) const;
 };
+
+/// "tsc" or "toc", as simulation.variant spells them.
+const char* variant_name(agents::Variant v);
 
 }  // namespace hfc

@@ -1,4 +1,4 @@
-#include "common/yaml_reader.hpp"
+#include "scenario/yaml_reader.hpp"
 
 #include <cctype>
 #include <cmath>
@@ -241,11 +241,7 @@ std::optional<double> YamlMap::number(const YAML::Node& n, const std::string& ke
 }
 
 void YamlMap::read(const std::string& key, double& out, bool required, const Check<double>& check) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return;
-  }
+  if (!take(key, required)) return;
   const auto v = number(node_[key], key_path(key));
   if (!v) return;
   if (check) {
@@ -277,11 +273,7 @@ void YamlMap::read(const std::string& key, int& out, bool required, const Check<
 }
 
 void YamlMap::read(const std::string& key, std::int64_t& out, bool required) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return;
-  }
+  if (!take(key, required)) return;
   const YAML::Node n = node_[key];
   long long v = 0;
   if (!n.IsScalar() || !YAML::convert<long long>::decode(n, v)) {
@@ -292,11 +284,7 @@ void YamlMap::read(const std::string& key, std::int64_t& out, bool required) {
 }
 
 void YamlMap::read(const std::string& key, bool& out, bool required) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return;
-  }
+  if (!take(key, required)) return;
   const YAML::Node n = node_[key];
   bool v = false;
   if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) {
@@ -307,11 +295,7 @@ void YamlMap::read(const std::string& key, bool& out, bool required) {
 }
 
 void YamlMap::read(const std::string& key, std::string& out, bool required) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return;
-  }
+  if (!take(key, required)) return;
   const YAML::Node n = node_[key];
   if (!n.IsScalar()) {
     report(key, "must be a string");
@@ -322,11 +306,7 @@ void YamlMap::read(const std::string& key, std::string& out, bool required) {
 
 bool YamlMap::read_vector(const std::string& key, Eigen::VectorXd& out, int size, bool required,
                           const Check<double>& each) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return false;
-  }
+  if (!take(key, required)) return false;
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) {
     report(key, "must be a list of numbers");
@@ -359,11 +339,7 @@ bool YamlMap::read_vector(const std::string& key, Eigen::VectorXd& out, int size
 }
 
 bool YamlMap::read_matrix(const std::string& key, Eigen::MatrixXd& out, int rows, int cols, bool required) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return false;
-  }
+  if (!take(key, required)) return false;
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) {
     report(key, "must be a list of rows");
@@ -398,21 +374,13 @@ bool YamlMap::read_matrix(const std::string& key, Eigen::MatrixXd& out, int rows
 }
 
 YamlMap YamlMap::map(const std::string& key, bool required) {
-  used_.insert(key);
-  if (!has(key)) {
-    if (required) missing(key);
-    return YamlMap(YAML::Node(), key_path(key), problems_);
-  }
+  if (!take(key, required)) return YamlMap(YAML::Node(), key_path(key), problems_);
   return YamlMap(node_[key], key_path(key), problems_);
 }
 
 std::vector<YamlMap> YamlMap::list(const std::string& key, bool required) {
-  used_.insert(key);
   std::vector<YamlMap> out;
-  if (!has(key)) {
-    if (required) missing(key);
-    return out;
-  }
+  if (!take(key, required)) return out;
   const YAML::Node n = node_[key];
   if (!n.IsSequence()) {
     report(key, "must be a list");

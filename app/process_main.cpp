@@ -1,4 +1,4 @@
-#include "common/app/process_main.hpp"
+#include "app/process_main.hpp"
 
 #include <unistd.h>
 
@@ -14,7 +14,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include "common/app/version.hpp"
+#include "app/version.hpp"
 
 namespace hfc::app {
 namespace {

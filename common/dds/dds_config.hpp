@@ -1,0 +1,33 @@
+#pragma once
+// How the processes talk: the `dds:` section of a scenario (pure data; the DDS runner only, hfc_sim
+// ignores it).  common/dds/participant.hpp turns it into a participant.
+#include <string>
+
+namespace hfc {
+
+struct DdsConfig {
+  int domain = 0;                     ///< DDS domain id, 0..232
+  std::string profiles_file;          ///< Fast DDS XML profiles, absolute (resolved against the config file)
+  std::string transport = "shm";      ///< "shm" | "udp": selects participant profile hfc_<transport>
+  double ready_timeout = 30.0;        ///< [s] the plant waits this long for every agent to be ready
+  double step_timeout = 10.0;         ///< [s] a lockstep wait longer than this is an error
+  bool realtime = false;              ///< pace steps to wall time instead of lockstep
+  double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
+  double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
+  double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
+  /// [s] an agent that, once flying, gets no state from the plant, or only states saying its commands
+  /// do not arrive (UavState.agent_lost), for this long rebuilds its DDS participant and rejoins as a
+  /// restarted agent would; >= 1.5 x step_timeout (default 2 x step_timeout).
+  double rebuild_after = 20.0;
+  /// UDP only: this host's address.  The hfc_udp profile's 127.0.0.1 (whitelist, locators, peers) is
+  /// replaced by it, for hosts on one private network (namespaces, containers).  Env HFC_DDS_ADDRESS.
+  std::string address = "127.0.0.1";
+  // Simple discovery across hosts lists every host's address in env HFC_DDS_PEERS (comma-separated):
+  // they replace the profile's unicast initial peers.
+  /// UDP only: Fast DDS discovery servers, "IP[:PORT]" (port 11811 by default), ';'-separated, the
+  /// position being the server id (Fast DDS's ROS_DISCOVERY_SERVER convention; env ROS_DISCOVERY_SERVER
+  /// overrides).  Empty: simple discovery over unicast initial peers.
+  std::string discovery_server;
+};
+
+}  // namespace hfc

@@ -1,0 +1,1 @@
+hfc_unit_test(hfc_scenario_loader_test SOURCES scenario_loader_test.cpp scenario_loader_fuzz_test.cpp LIBS hfc_config)
