@@ -95,12 +95,11 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       const int j = edge_of(r);
       if (j >= 0) edge_flags[static_cast<size_t>(j)].deadline_missed.store(true, std::memory_order_release);
     };
-    for (fdds::DataReader* r : all_readers()) r->set_listener(&listener);  // last: every member exists
+    dds::listen(all_readers(), &listener);
   }
 
   ~Impl() override {
-    // Stop callbacks into this object, and let one in progress finish, before its members go.
-    for (fdds::DataReader* r : all_readers()) r->set_listener(nullptr);
+    dds::stop_listening(all_readers());
     participant.close();
   }
 
@@ -111,11 +110,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     return r;
   }
 
-  int edge_of(const fdds::DataReader* reader) const {
-    for (size_t j = 0; j < error_readers.size(); ++j)
-      if (error_readers[j] == reader) return static_cast<int>(j);
-    return -1;
-  }
+  int edge_of(const fdds::DataReader* reader) const { return dds::index_of(error_readers, reader); }
 
   // ---- AgentLockstep::Outputs ----
   void command(std::int64_t k, const UavController::Output& out, bool repeat) override {

@@ -89,14 +89,12 @@ struct MonitorNode::Impl {
     diag_reader = participant->reader<AgentDiagnosticsBatchPubSubType>(dds::kDiagnosticsTopic, dds::kRecordProfile);
     plant_status_reader = participant->reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
     agent_status_reader = participant->reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
-    for (fdds::DataReader* r : readers()) r->set_listener(&listener);
+    dds::listen(readers(), &listener);
   }
 
-  /// Stops callbacks into this object, and lets one in progress finish, before the participant and
-  /// the members they touch go: under a backlog a callback was still running during destruction.
   void close() {
     if (!participant) return;
-    for (fdds::DataReader* r : readers()) r->set_listener(nullptr);
+    dds::stop_listening(readers());
     participant->close();
     participant.reset();
   }

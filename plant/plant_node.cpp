@@ -79,12 +79,11 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
       feed(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
     };
-    for (fdds::DataReader* r : all_readers()) r->set_listener(&listener);  // last: every member exists
+    dds::listen(all_readers(), &listener);
   }
 
   ~Impl() override {
-    // Stop callbacks into this object, and let one in progress finish, before its members go.
-    for (fdds::DataReader* r : all_readers()) r->set_listener(nullptr);
+    dds::stop_listening(all_readers());
     participant.close();
   }
 
@@ -94,11 +93,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     return r;
   }
 
-  int command_index(const fdds::DataReader* r) const {
-    for (size_t i = 0; i < command_readers.size(); ++i)
-      if (command_readers[i] == r) return static_cast<int>(i);
-    return -1;
-  }
+  int command_index(const fdds::DataReader* r) const { return dds::index_of(command_readers, r); }
 
   struct Taken {
     int topic_uav;  ///< the command topic's UAV (1-based), 0 for an agent status

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <functional>
 #include <mutex>
+#include <vector>
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -66,5 +67,24 @@ class ForwardingListener : public eprosima::fastdds::dds::DataReaderListener {
     if (deadline) deadline(r);
   }
 };
+
+/// Sets `listener` on every reader: last in a node's constructor, once every member a callback touches
+/// exists.
+inline void listen(const std::vector<eprosima::fastdds::dds::DataReader*>& readers,
+                   eprosima::fastdds::dds::DataReaderListener* listener) {
+  for (eprosima::fastdds::dds::DataReader* r : readers) r->set_listener(listener);
+}
+/// Takes the listener off every reader, which lets a callback in progress finish: first in a node's
+/// destructor, before the participant and the members a callback touches go (under a backlog a callback
+/// was once still running during destruction).
+inline void stop_listening(const std::vector<eprosima::fastdds::dds::DataReader*>& readers) { listen(readers, nullptr); }
+
+/// The position of `r` in `readers` (which of a node's readers a callback came from), -1 if none.
+inline int index_of(const std::vector<eprosima::fastdds::dds::DataReader*>& readers,
+                    const eprosima::fastdds::dds::DataReader* r) {
+  for (size_t i = 0; i < readers.size(); ++i)
+    if (readers[i] == r) return static_cast<int>(i);
+  return -1;
+}
 
 }  // namespace hfc::dds

@@ -2,7 +2,8 @@
 """The multi-process DDS swarm, end to end.
 
 usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
-  equality shm|udp   20 s lockstep over DDS equals hfc_sim to 1e-9 in every column
+  equality shm|udp   20 s lockstep over DDS equals hfc_sim to 1e-9 in every column (HFC_EQUALITY_DURATION
+                     sets another flight time: the sanitizer tier flies 3 s under ThreadSanitizer)
   paper120           a full 120 s lockstep run meets the paper's bounds
   missing_agent      start-up with UAV 6 missing fails within the ready timeout, naming UAV 6
   ctrl_c             SIGINT to hfc_launch leaves no process and no shared-memory segment
@@ -49,11 +50,12 @@ def launch(procs, bin_dir, tmp, domain, args, name="launch"):
 
 def equality(bin_dir, domain, transport, config=PAPER):
     config = os.path.join(harness.SOURCE, config)
+    duration = os.environ.get("HFC_EQUALITY_DURATION", "20")
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", config, "--duration", "20", "--out",
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", config, "--duration", duration, "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
-        launch(procs, bin_dir, tmp, domain, ["--config", config, "--duration", "20", "--transport", transport,
+        launch(procs, bin_dir, tmp, domain, ["--config", config, "--duration", duration, "--transport", transport,
                                              "--out", os.path.join(tmp, "dds"), "--quiet"])
         codes = procs.wait_all(600)
         check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
