@@ -31,6 +31,7 @@ namespace {
 constexpr Seconds kMaxWait = 0.001;          ///< a notification DDS never delivers costs at most this
 constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live console lags this at most
 constexpr Seconds kAckWait = 10.0;            ///< at the end: the monitor acknowledges the last batch
+constexpr auto kInterfacePoll = std::chrono::milliseconds(100);  ///< how often a rebuild looks for its interface
 
 msg::EdgeState to_msg(EdgeHealthState s) {
   return s == EdgeHealthState::kAlive ? msg::EdgeState::EDGE_ALIVE
@@ -409,7 +410,7 @@ bool AgentNode::wait_for_interface(const Scenario& scenario, const std::atomic<b
                 scenario.dds.ready_timeout);
       return false;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::this_thread::sleep_for(kInterfacePoll);
   }
   log.info("{} is up again", dds::bound_address(scenario.dds));
   return true;

@@ -243,6 +243,7 @@ struct MonitorNode::Impl {
                     s.dds.rebuild_after);
         close();
         open();
+        assembler.rebuilt(dds::monotonic_now());
       }
       for (StepAssembler::Step& st : r.steps) {
         if (!first) first = now;

@@ -88,6 +88,14 @@ StepAssembler::Result StepAssembler::finish(Result r, int code, const std::strin
   return r;
 }
 
+void StepAssembler::rebuilt(Seconds now) {
+  if (now > last_poll_) {
+    progress_at_ += now - last_poll_;
+    last_poll_ = now;
+  }
+  rebuilt_at_ = now;
+}
+
 StepAssembler::Result StepAssembler::poll(Seconds now) {
   Result r;
   if (now - last_poll_ > kStoppedGap) {

@@ -89,6 +89,10 @@ class StepAssembler {
   void on_agent(int uav_id, AgentPhase phase);
 
   Result poll(Seconds now);
+  /// The adapter finished the rebuild a poll asked for at `now`.  The time it took is neither a stop
+  /// nor a lack of progress: under ThreadSanitizer a rebuild took 8 s, and without this every rebuild
+  /// read as another stop past the lease and asked for the next one, forever.
+  void rebuilt(Seconds now);
 
   std::int64_t next_step() const { return next_; }
   std::uint64_t recorded() const { return recorded_; }

@@ -196,6 +196,34 @@ TEST_F(StepAssemblerTest, StoppedForTheLeaseOrLongerItAsksForANewParticipantAtOn
   EXPECT_FALSE(c.poll(now + 9.0).rebuild);
 }
 
+
+TEST_F(StepAssemblerTest, ASlowRebuildIsNeitherAStopNorALackOfProgress) {
+  // Given a monitor stopped 8 s past its 4 s lease, whose rebuild then takes 8 s (as under
+  // ThreadSanitizer), When the adapter reports the rebuild done, Then the next poll is no stop and asks
+  // for no second rebuild, and the step timeout (10 s) counts from the rebuild, not from before it.
+  StepAssembler b({kN, 1000, 10.0, 30.0, 20.0, 4.0}, now);
+  b.on_telemetry(telemetry(0));
+  for (int i = 1; i <= kN; ++i) b.on_diagnostics(i, 0, diag(0, i));
+  ASSERT_EQ(b.poll(now).steps.size(), 1u);
+  b.on_plant(PlantPhase::kRunning, 1, "", now);
+  StepAssembler::Result r = b.poll(now + 8.0);
+  ASSERT_TRUE(r.rebuild);
+  b.rebuilt(now + 16.0);
+  r = b.poll(now + 16.01);
+  EXPECT_FALSE(r.stopped_for);
+  EXPECT_FALSE(r.rebuild);
+  b.on_telemetry(telemetry(2));  // step 1 never comes; step 2 does
+  for (int i = 1; i <= kN; ++i) b.on_diagnostics(i, 2, diag(2, i));
+  for (Seconds t = now + 16.02; t < now + 25.0; t += 0.5) ASSERT_TRUE(b.poll(t).gaps.empty()) << t - now;
+  // Without the report, the 8 s the rebuild took read as a second stop past the lease.
+  StepAssembler c({kN, 1000, 10.0, 30.0, 20.0, 4.0}, now);
+  c.on_telemetry(telemetry(0));
+  for (int i = 1; i <= kN; ++i) c.on_diagnostics(i, 0, diag(0, i));
+  c.poll(now);
+  c.on_plant(PlantPhase::kRunning, 1, "", now);
+  ASSERT_TRUE(c.poll(now + 8.0).rebuild);
+  EXPECT_TRUE(c.poll(now + 16.01).rebuild);
+}
 TEST_F(StepAssemblerTest, NoRunWithinTwiceTheReadyTimeoutEndsWith4) {
   StepAssembler::Result r;
   advance(now + 60.1, &r);
