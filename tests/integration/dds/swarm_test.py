@@ -231,8 +231,10 @@ def kill_restart(bin_dir, domain):
     t = 0 (about 55 s), and a fast swarm flies on while the new process starts (it rejoined at t = 28-30 s on
     an idle machine): 120 s leave the last 20 s after it.  rebuild_after 4 s: a restarted agent that hears its
     neighbours but nothing of the plant rebuilds its participant after 4 s, not 20 (once in CI, over SHM, the
-    plant never matched the new process)."""
-    duration = 120
+    plant never matched the new process).  HFC_KILL_RESTART_DURATION (at least 30 s) flies a shorter run
+    that checks everything but the final bound, which needs the 120 s: the sanitizer tier flies 40 s."""
+    duration = int(os.environ.get("HFC_KILL_RESTART_DURATION", "120"))
+    check(duration >= 30, "HFC_KILL_RESTART_DURATION must be at least 30 s (the rejoin comes at t = 26-30 s)")
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         cfg = overlay(tmp, "dds: {step_timeout: 2.0, rebuild_after: 4.0}\n")
         out = os.path.join(tmp, "dds")
@@ -260,7 +262,10 @@ def kill_restart(bin_dir, domain):
         c = s["faults"]["command"]["3"]
         check(c["held"] + c["failsafe"] > 0, "the plant never held UAV 3: %s" % c)
         final = s["bounds"]["formation_error"]
-        check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        if duration >= 120:
+            check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
+        else:
+            print("a %d s flight: the formation has not settled again by the end, its bound is not checked" % duration)
         print("killed at t = %.1f s, restarted at t = %.1f s, rejoined at step %s; UAV 3 held %d and failsafe %d "
               "steps; formation error bound at the end %.3g m" % (killed_at, restarted_at, m.group(1), c["held"],
                                                                   c["failsafe"], final))
