@@ -23,7 +23,6 @@ import csv
 import json
 import os
 import re
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -215,7 +214,7 @@ def package(build, source, domain):
             sorted(packaged - installed), sorted(installed - packaged)))
         root = os.path.join(tmp, "root")
         ok(["dpkg-deb", "-x", main, root], "dpkg-deb -x")
-        out = ok([os.path.join(root, "usr", "bin", "hfc_sim"), "--config", os.path.join(root, "usr", "share", "hfc",
+        ok([os.path.join(root, "usr", "bin", "hfc_sim"), "--config", os.path.join(root, "usr", "share", "hfc",
                   "config", "paper.yaml"), "--duration", "0.2", "--out", os.path.join(tmp, "run"), "--quiet"],
                  "the packaged hfc_sim")
         print("package: %s (%d kB; Depends: %s) and %s (%d kB)" % (

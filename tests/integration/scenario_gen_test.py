@@ -14,7 +14,6 @@ usage: scenario_gen_test.py BIN_DIR SOURCE_DIR [CASE ...]     (cases: load, repe
 """
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile

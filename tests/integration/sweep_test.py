@@ -19,7 +19,6 @@ import csv
 import importlib.machinery
 import importlib.util
 import json
-import math
 import os
 import signal
 import struct

@@ -8,7 +8,6 @@
 """
 import csv
 import json
-import math
 import os
 import re
 import shutil
@@ -18,6 +17,7 @@ import sys
 import time
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
+PAPER = os.path.join(SOURCE, "config", "paper.yaml")
 
 
 def private_shm():
@@ -121,7 +121,7 @@ class Procs:
 
 
 def logged_children(log_path):
-    import re
+    """The pids hfc_launch logged for the children it started."""
     try:
         return [int(x) for x in re.findall(r"started \S+ \(pid (\d+)\)", open(log_path).read())]
     except OSError:
@@ -192,6 +192,23 @@ def close(a, b, tol):
     if a is None or b is None or isinstance(a, bool):
         return a == b
     return abs(a - b) <= tol * max(1.0, abs(a))
+
+
+def wait_until(pred, what, procs, timeout=300, may_exit=()):
+    """Waits for pred(); fails when it times out, or when a process of procs exits first (except those
+    named in may_exit: a process the test killed itself)."""
+    end = time.time() + timeout
+    while not pred():
+        for p in procs.procs:
+            check(p.poll() is None or p.hfc_name in may_exit, "%s exited early (%s) while waiting for %s:\n%s" % (
+                p.hfc_name, p.returncode, what, tail(p.hfc_log)))
+        check(time.time() < end, "timed out after %.0f s waiting for %s" % (timeout, what))
+        time.sleep(0.05)
+
+
+def wait_sim_time(log_path, t, procs, timeout=300, may_exit=()):
+    """Waits until the monitor's progress lines in log_path reach simulated time t."""
+    wait_until(lambda: sim_time(log_path) >= t, "simulated time %.1f s" % t, procs, timeout, may_exit)
 
 
 def sim_time(log_path):

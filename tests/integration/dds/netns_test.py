@@ -32,7 +32,7 @@ import time
 import harness
 from harness import check, Fail
 
-PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+PAPER = harness.PAPER
 PROFILES = os.path.join(harness.SOURCE, "config", "dds", "hfc_profiles.xml")
 SKIP = 77
 
@@ -134,7 +134,7 @@ class Swarm:
             self.locator = "%s:11811" % hosts.addr["ds"]
             procs.start("launch-ds", hosts.cmd("ds", {"HFC_DDS_ADDRESS": hosts.addr["ds"]},
                                                [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
-            wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
+            harness.wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
         for host, only in layout:
             # As in docker compose: the profiles named by the environment.
             env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES}
@@ -168,16 +168,6 @@ class Swarm:
         return codes
 
 
-def wait_until(pred, what, procs, timeout=300):
-    end = time.time() + timeout
-    while not pred():
-        for p in procs.procs:
-            check(p.poll() is None, "%s exited early (%s) while waiting for %s:\n%s" % (
-                p.hfc_name, p.returncode, what, harness.tail(p.hfc_log)))
-        check(time.time() < end, "timed out waiting for " + what)
-        time.sleep(0.05)
-
-
 def multihost(bin_dir, domain):
     """Three 20 s flights across hosts with a discovery server: each must equal hfc_sim's.  The second puts the
     monitor on a host of its own (its record stream crosses the bridge).  In the third the server is killed
@@ -197,7 +187,7 @@ def multihost(bin_dir, domain):
                                   monitor_apart=apart)
                     if kill_at:
                         pid = swarm.server_pid()
-                        wait_until(lambda: harness.sim_time(swarm.log()) >= kill_at, "t = %.0f s" % kill_at, procs)
+                        harness.wait_sim_time(swarm.log(), kill_at, procs)
                         os.kill(pid, signal.SIGKILL)  # the server our launcher started, by its PID
                         t_kill = harness.sim_time(swarm.log())
                         ds = next(p for p in procs.procs if p.hfc_name == "launch-ds")
@@ -256,7 +246,7 @@ def netloss(bin_dir, domain):
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
         swarm = Swarm(hosts, procs, bin_dir, tmp, domain, PAPER, duration, quiet=False)
         log = swarm.log()
-        wait_until(lambda: harness.sim_time(log) >= 1.0, "t = 1 s", procs)
+        harness.wait_sim_time(log, 1.0, procs)
         before = rate_over(log, 5.0)
         with Loss(hosts.ns["agents_a"], 10) as loss:
             t_loss = harness.sim_time(log)
@@ -287,7 +277,7 @@ def netfaults(bin_dir, domain):
             f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)
         swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False)
         log = swarm.log()
-        wait_until(lambda: harness.sim_time(log) >= 5.0, "t = 5 s", procs)
+        harness.wait_sim_time(log, 5.0, procs)
         a = hosts.ns["agents_a"]
         before = rate_over(log, 3.0)
         with Loss(a, 30) as loss:

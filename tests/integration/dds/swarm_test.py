@@ -29,12 +29,12 @@ import tempfile
 import time
 
 import harness
-from harness import check, Fail
+from harness import check
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 import run_consistency  # noqa: E402
 
-PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+PAPER = harness.PAPER
 
 
 def overlay(tmp, body, name="scenario.yaml"):
@@ -106,10 +106,6 @@ def missing_agent(bin_dir, domain):
         print("missing UAV 6 reported after %.1f s" % elapsed)
 
 
-def pids_in(log):
-    return [int(p) for p in re.findall(r"started \S+ \(pid (\d+)\)", log)]
-
-
 def ctrl_c(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         before = harness.shm_segments()
@@ -123,9 +119,8 @@ def ctrl_c(bin_dir, domain):
         p.send_signal(signal.SIGINT)
         t0 = time.time()
         codes = procs.wait_all(20)
-        log = open(log_path).read()
         check(codes["launch"] == 130, "hfc_launch exited %s after SIGINT, expected 130" % codes["launch"])
-        children = pids_in(log)
+        children = harness.logged_children(log_path)
         check(len(children) == 8, "expected 8 children, log names %d" % len(children))
         alive = [pid for pid in children if os.path.exists("/proc/%d" % pid)]
         check(not alive, "children still running: %s" % alive)
@@ -175,7 +170,7 @@ def sockets(bin_dir, domain, transport):
         while time.time() < deadline and "all 6 agents ready" not in open(log_path).read():
             time.sleep(0.2)
         check("all 6 agents ready" in open(log_path).read(), "the swarm never started:\n" + harness.tail(log_path))
-        children = pids_in(open(log_path).read())
+        children = harness.logged_children(log_path)
         inodes = set()
         for pid in children:
             inodes |= sockets_of(pid)
@@ -195,7 +190,6 @@ RT_FACTOR = 0.3
 
 def realtime(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        t0 = time.time()
         # Real time at 1 kHz needs more than this machine's 2 cores give 8 processes (lockstep peaks at
         # about 800 steps/s here); at a third of real time every agent keeps up.
         launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "3", "--realtime", "--rate-factor",
@@ -213,16 +207,6 @@ def realtime(bin_dir, domain):
         check(s["runner"] == "dds-realtime" and "deadline_misses" in s["dds"], "summary: %s" % s.get("dds"))
         check(s["dds"]["deadline_misses"] == int(m.group(3)), "monitor and plant disagree on deadline misses")
         print("3 s in %.2f s of wall time, %s held, %s deadline misses" % (wall, m.group(2), m.group(3)))
-
-
-def wait_sim_time(log_path, t, procs, timeout=300):
-    end = time.time() + timeout
-    while harness.sim_time(log_path) < t:
-        for p in procs.procs:
-            check(p.poll() is None or p.hfc_name == "agent-3", "%s exited early (%s):\n%s" % (
-                p.hfc_name, p.returncode, harness.tail(p.hfc_log)))
-        check(time.time() < end, "simulated time %.2f s never reached %.1f s" % (harness.sim_time(log_path), t))
-        time.sleep(0.05)
 
 
 def kill_restart(bin_dir, domain):
@@ -244,11 +228,11 @@ def kill_restart(bin_dir, domain):
         agent = lambda name: procs.start(name, [os.path.join(bin_dir, "hfc_agent"), "--config", cfg, "--uav", "3",
                                                 "--duration", str(duration), "--domain", str(domain)], tmp)
         first = agent("agent-3")
-        wait_sim_time(log, 20.0, procs)
+        harness.wait_sim_time(log, 20.0, procs, may_exit=("agent-3",))
         first.send_signal(signal.SIGKILL)
         first.wait()
         killed_at = harness.sim_time(log)
-        wait_sim_time(log, 25.0, procs)
+        harness.wait_sim_time(log, 25.0, procs, may_exit=("agent-3",))
         second = agent("agent-3-again")
         restarted_at = harness.sim_time(log)
         codes = procs.wait_all(900)
@@ -394,7 +378,7 @@ def plant_pause(bin_dir, domain):
         log = os.path.join(tmp, "launch.log")
         launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--transport", "udp",
                                              "--out", out])
-        wait_sim_time(log, 10.0, procs)
+        harness.wait_sim_time(log, 10.0, procs)
         m = re.search(r"started plant \(pid (\d+)\)", open(log).read())
         check(m, "no plant pid in the launch log:\n" + harness.tail(log))
         plant = int(m.group(1))  # hfc_launch's child, which this test started

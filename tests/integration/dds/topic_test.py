@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import harness  # noqa: E402
 from harness import check  # noqa: E402
 
-PAPER = os.path.join(harness.SOURCE, "config", "paper.yaml")
+PAPER = harness.PAPER
 T_STEP, RECORD_EVERY = 0.001, 0.01  # config/paper.yaml: simulation.t_step, simulation.record_every
 
 
