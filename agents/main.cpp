@@ -17,10 +17,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-monitor", no_monitor, "do not wait for a monitor and publish no diagnostics");
   return hfc::app::run(app, argc, argv, [&]() -> int {
     opt.expect_monitor = !no_monitor;
-    auto log = hfc::app::make_logger("agent-" + std::to_string(opt.uav_id));
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::app::kBadConfig;
-    if (common.print_config) return hfc::app::print_config(*scenario);
+    auto [log, scenario, exit_code] = hfc::app::start(common, "agent-" + std::to_string(opt.uav_id));
+    if (!scenario) return exit_code;
     if (opt.uav_id < 1 || opt.uav_id > scenario->size()) {
       log->error("--uav {}: the scenario has UAVs 1..{}", opt.uav_id, scenario->size());
       return hfc::app::kBadConfig;

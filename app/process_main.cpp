@@ -104,6 +104,19 @@ int print_config(const Scenario& s) {
   return std::fflush(stdout) == 0 && !std::ferror(stdout) ? kExitOk : kExitFailure;
 }
 
+Start start(const CommonOptions& o, const std::string& logger_name, std::vector<SetOverride> extra) {
+  Start st;
+  st.log = make_logger(logger_name);
+  st.scenario = load(o, *st.log, std::move(extra));
+  if (!st.scenario) {
+    st.exit_code = kExitBadConfig;
+  } else if (o.print_config) {
+    st.exit_code = print_config(*st.scenario);
+    st.scenario.reset();
+  }
+  return st;
+}
+
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = program_name(argc > 0 ? argv[0] : nullptr);
   app.set_version_flag("--version", name + " " + version() + " (" + git_commit() + ")");

@@ -59,6 +59,15 @@ std::optional<Scenario> load(const CommonOptions& o, spdlog::logger& log, std::v
 /// --print-config: the resolved configuration on stdout.  Returns the exit code.
 int print_config(const Scenario& s);
 
+/// How every program's body starts: its logger, then its scenario, or the exit code that ends it now.
+struct Start {
+  std::shared_ptr<spdlog::logger> log;
+  std::optional<Scenario> scenario;  ///< empty: return exit_code
+  int exit_code = kExitOk;           ///< a bad configuration (2, logged), or --print-config done (0)
+};
+/// make_logger(logger_name), load(o, ..., extra), and --print-config (printed: no scenario, its exit code).
+Start start(const CommonOptions& o, const std::string& logger_name, std::vector<SetOverride> extra = {});
+
 /// Adds --version and --log-level to `app`, parses, and runs `body`.  A parse error prints
 /// "NAME: message" and returns 2; --help and --version print and return 0.  A ConfigError escaping
 /// body is logged line by line (exit 2), any other exception by its message (exit 1).

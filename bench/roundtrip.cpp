@@ -220,9 +220,8 @@ int main(int argc, char** argv) {
       g_lockstep += "_reliable";
       g_error += "_reliable";
     }
-    auto log = hfc::app::make_logger(role == "plant" ? "bench-plant" : "bench-agent-" + std::to_string(uav));
-    const auto s = hfc::app::load(common, *log);
-    if (!s) return hfc::app::kBadConfig;
+    auto [log, s, exit_code] = hfc::app::start(common, role == "plant" ? "bench-plant" : "bench-agent-" + std::to_string(uav));
+    if (!s) return exit_code;
     try {
       return role == "plant" ? run_plant(*s, steps, stats, *log) : run_agent(*s, uav, exchange, *log);
     } catch (const std::exception& e) {

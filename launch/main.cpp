@@ -56,10 +56,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "pass --quiet to the monitor");
   app.add_option("--stats", stats, "pass --stats FILE to the plant (bench/)");
   return hfc::app::run(app, argc, argv, [&]() -> int {
-    auto log = hfc::app::make_logger("launch");
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::app::kBadConfig;
-    if (common.print_config) return hfc::app::print_config(*scenario);
+    auto [log, scenario, exit_code] = hfc::app::start(common, "launch");
+    if (!scenario) return exit_code;
 
     // Which processes to start.
     bool want_plant = true, want_monitor = !no_monitor, want_server = with_server;

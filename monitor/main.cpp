@@ -36,10 +36,8 @@ int main(int argc, char** argv) {
     const bool tty = isatty(STDOUT_FILENO) && std::getenv("TERM") && std::string(std::getenv("TERM")) != "dumb";
     opt.view = quiet ? View::kQuiet : (view == "tui" || (view == "auto" && tty)) ? View::kTui : View::kLine;
     // Validate everything before the output tree is touched.
-    auto log = hfc::app::make_logger("monitor");
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::kExitBadConfig;
-    if (common.print_config) return hfc::app::print_config(*scenario);
+    auto [log, scenario, exit_code] = hfc::app::start(common, "monitor");
+    if (!scenario) return exit_code;
     try {
       hfc::monitor::prepare_run_directory(opt.out_dir, overwrite, scenario->sources);
     } catch (const hfc::ConfigError& e) {

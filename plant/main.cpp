@@ -14,10 +14,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-monitor", no_monitor, "do not wait for a monitor and publish no telemetry");
   app.add_option("--stats", stats, "write steps/s and the round trip's p50/p99 to this JSON file");
   return hfc::app::run(app, argc, argv, [&]() -> int {
-    auto log = hfc::app::make_logger("plant");
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::app::kBadConfig;
-    if (common.print_config) return hfc::app::print_config(*scenario);
+    auto [log, scenario, exit_code] = hfc::app::start(common, "plant");
+    if (!scenario) return exit_code;
     const auto& stop = hfc::app::stop_flag();
     try {
       hfc::plant::PlantNode node(*scenario, {.expect_monitor = !no_monitor, .stats_file = stats}, log);

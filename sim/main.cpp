@@ -99,13 +99,11 @@ int main(int argc, char** argv) {
   app.add_flag("--overwrite", overwrite, "replace the run already in --out (its files are removed first)");
   app.add_flag("--quiet", quiet, "no progress display");
   return hfc::app::run(app, argc, argv, [&]() -> int {
-    auto log = hfc::app::make_logger("sim");
     std::vector<hfc::SetOverride> extra;
     if (variant) extra.push_back({"--variant", "simulation.variant", *variant});
     if (t_step) extra.push_back({"--t-step", "simulation.t_step", *t_step});
-    const auto scenario = hfc::app::load(common, *log, extra);
-    if (!scenario) return hfc::kExitBadConfig;
-    if (common.print_config) return hfc::app::print_config(*scenario);
+    auto [log, scenario, exit_code] = hfc::app::start(common, "sim", extra);
+    if (!scenario) return exit_code;
     try {
       return simulate(*scenario, common.config, out_dir, overwrite, quiet, *log);
     } catch (const hfc::ConfigError& e) {

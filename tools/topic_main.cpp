@@ -215,9 +215,8 @@ int main(int argc, char** argv) {
   hz_cmd->add_option("--duration", hz_duration, "stop after this time [s] (default: at Ctrl-C)")->check(seconds_validator());
 
   return hfc::app::run(app, argc, argv, [&]() -> int {
-    auto log = hfc::app::make_logger("topic");
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::kExitBadConfig;
+    auto [log, scenario, exit_code] = hfc::app::start(common, "topic");
+    if (!scenario) return exit_code;
     const auto& stop = hfc::app::stop_flag();
     std::optional<hfc::tools::TopicInfo> topic;
     if (!list_cmd->parsed()) {

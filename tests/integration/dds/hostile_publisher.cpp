@@ -35,9 +35,8 @@ int main(int argc, char** argv) {
   long long at_step = 2000;
   app.add_option("--at-step", at_step, "send once the plant has published this step");
   return hfc::app::run(app, argc, argv, [&]() -> int {
-    auto log = hfc::app::make_logger("hostile");
-    const auto scenario = hfc::app::load(common, *log);
-    if (!scenario) return hfc::app::kBadConfig;
+    auto [log, scenario, exit_code] = hfc::app::start(common, "hostile");
+    if (!scenario) return exit_code;
     const auto& stop = hfc::app::stop_flag();
     try {
       hfc::dds::Participant p(scenario->dds, scenario->size(), "hostile");
