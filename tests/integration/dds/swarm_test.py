@@ -185,13 +185,15 @@ def sockets(bin_dir, domain, transport):
         print("%s: %d processes, %d inet sockets, all on 127.0.0.1" % (transport, len(children), len(addrs)))
 
 
-RT_FACTOR = 0.3
+RT_FACTOR = 1.0
 
 
 def realtime(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        # Real time at 1 kHz needs more than this machine's 2 cores give 8 processes (lockstep peaks at
-        # about 800 steps/s here); at a third of real time every agent keeps up.
+        # Real time at the paper's 1 kHz.  The lockstep runs at about 1,700-2,500 steps/s here, so the
+        # agents keep up with most steps; on 2 cores for 8 processes some commands come late and the plant
+        # holds the last one (about 2 % of the commands, and 3 % of the steps missed their deadline, on
+        # 2026-12-21).  Pacing that failed would hold nearly every command.
         launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "3", "--realtime", "--rate-factor",
                                              str(RT_FACTOR), "--out", os.path.join(tmp, "dds"), "--quiet"])
         codes = procs.wait_all(120)
@@ -206,7 +208,10 @@ def realtime(bin_dir, domain):
         s = json.load(open(os.path.join(tmp, "dds", "summary.json")))
         check(s["runner"] == "dds-realtime" and "deadline_misses" in s["dds"], "summary: %s" % s.get("dds"))
         check(s["dds"]["deadline_misses"] == int(m.group(3)), "monitor and plant disagree on deadline misses")
-        print("3 s in %.2f s of wall time, %s held, %s deadline misses" % (wall, m.group(2), m.group(3)))
+        held = int(m.group(2))
+        check(held < 0.5 * 3000 * 6, "%d of %d commands held: the agents did not keep up" % (held, 3000 * 6))
+        print("3 s at x%g in %.2f s of wall time, %d of %d commands held, %s deadline misses" % (
+            RT_FACTOR, wall, held, 3000 * 6, m.group(3)))
 
 
 def kill_restart(bin_dir, domain):
