@@ -9,7 +9,7 @@ as root.  Usage: docker_engine_test.py BUILD_DIR
             and its summary.json agrees; prints the monitor container's dropped UDP datagrams
   dropout   the dropout override (docker/docker-compose.dropout.yml) on a 20 s cut of the dropout demo: the
             record equals hfc_sim's, and every fault count equals hfc_sim's with the same seed
-  restart   100 s: agent 3's container killed (`docker kill`) at t = 20 s and started again (`docker start`) 5 s
+  restart   140 s: agent 3's container killed (`docker kill`) at t = 20 s and started again (`docker start`) 5 s
             later: it rejoins, the formation re-converges by the end, and every row before the kill equals
             hfc_sim's.  Then the monitor's process frozen (SIGSTOP) until its container turns unhealthy, and
             resumed: healthy again, the steps it missed named as a gap
@@ -56,9 +56,12 @@ faults:
     - {uav: 4, command: {blackouts: [[12.0, 13.5]]}}
     - {uav: 1, state: {blackouts: [[15.0, 16.5]]}}
 """
-# The paper's formation settles at about 55 s (hfc_sim): a restart at 25-30 s is settled again by 100 s.
-RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: 100.0, bound_window: 10.0}\n"
-           "dds: {step_timeout: 2.0}\n")
+# The formation takes about 55 s to settle again after a restart, as from t = 0 (hfc_sim).  The swarm flies
+# faster than real time while the container restarts: on 2026-12-21 agent 3 was back only at t = 35.5 s,
+# and at 100 s the formation had not settled again (0.47 m).  140 s leave the last 10 s well after it.
+RESTART_S = 140
+RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: %d.0, bound_window: 10.0}\n"
+           "dds: {step_timeout: 2.0}\n" % RESTART_S)
 
 
 def run(*cmd, timeout=900, check_rc=True, env=None):
@@ -207,7 +210,7 @@ def freeze_monitor(swarm):
 
 
 def restart(tmp, bin_dir):
-    """One 100 s flight, two failures.  Agent 3's container killed at t = 20 s and started again 5 s later: it
+    """One 140 s flight, two failures.  Agent 3's container killed at t = 20 s and started again 5 s later: it
     rejoins, and the formation re-converges by the end.  Then the monitor's process frozen: its container turns
     unhealthy; resumed, it turns healthy again, names the steps it missed and records on.  Every row recorded
     before the kill equals hfc_sim's."""
@@ -246,7 +249,7 @@ def restart(tmp, bin_dir):
     gaps, partial = s["dds"]["gaps"], s["dds"]["without_diagnostics"]
     check(s["missing_steps"] > 0 and gaps and gaps[0][0] >= frozen_at - 1.0,
           "no gap recorded after the freeze at t = %.1f s: missing_steps %s, gaps %s" % (frozen_at, s["missing_steps"], gaps))
-    check(s["steps"] + s["missing_steps"] == 100000 and not s["diverged"], "steps %s + missing %s, diverged %s" % (
+    check(s["steps"] + s["missing_steps"] == RESTART_S * 1000 and not s["diverged"], "steps %s + missing %s, diverged %s" % (
         s["steps"], s["missing_steps"], s["diverged"]))
     header, rows = harness.read_csv(os.path.join(swarm.runs, "timeseries.csv"))
     _, sim_rows = harness.read_csv(os.path.join(sim_reference(bin_dir, tmp, "restart.yaml"), "timeseries.csv"))
