@@ -251,5 +251,20 @@ TEST(PaperScenario, DropoutDemoShowsEveryFaultAndRecoversFromEach) {
   EXPECT_EQ(f.state.at(1).resyncs, 1u);
 }
 
+// Known defect, found 2026-12-21 (dds_netns_netfaults hung on it): UAV 1's command held by the plant for
+// 790 steps at t = 13.53 s, during the initial transient (shorter than command_timeout and resync_after,
+// so neither failsafe nor resync), and the loop diverges at t = 44.6 s.  The same cut at t = 20 s settles,
+// and a state-only blackout at 13.53 s does too.  Presumably the observer integrated 790 steps of an input
+// that was never applied (Eq 19) and W_hat adapted to the mismatch.  Enable this test with the fix
+// (UavAgent's state-link policy): it fails today.
+TEST(PaperScenario, DISABLED_AShortHeldCommandDuringTheTransientIsSurvived) {
+  ScenarioOverrides o;
+  o.duration = 140.0;
+  const Outcome out = run("paper.yaml", o, [](Scenario& s) { s.faults.command_links[1].blackouts = {{13.53, 14.32}}; });
+  EXPECT_FALSE(out.diverged) << "diverged at t = " << out.end_time << " s";
+  EXPECT_EQ(out.faults.command.at(1).held, 790u);
+  EXPECT_LT(bound(out, "formation_error"), 0.05);
+}
+
 }  // namespace
 }  // namespace hfc
