@@ -141,7 +141,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     dds::put<3>(m.s_a(), d.s_a_hat);
     m.intro(d.intro);
     m.flags(static_cast<uint16_t>((d.virtual_saturated ? 1 : 0) | (d.zeta1_saturated ? 2 : 0) |
-                                  (d.zeta2_saturated ? 4 : 0) | (d.guidance_floored ? 8 : 0)));
+                                  (d.zeta2_saturated ? 4 : 0) | (d.guidance_floored ? 8 : 0) |
+                                  (d.tilt_limited ? 16 : 0)));
     diag.steps().push_back(std::move(m));
     diag_batch.added(dds::monotonic_now());
   }

@@ -13,7 +13,13 @@ GuidanceLaw::Output GuidanceLaw::compute(const Params& p, const Vec3& u_p, doubl
     u_z = p.min_vertical_accel;  // not in paper
     out.floored = true;
   }
-  const Vec3 u(u_p(0), u_p(1), u_z);
+  Vec3 u(u_p(0), u_p(1), u_z);
+  const double horizontal = std::hypot(u(0), u(1));
+  const double horizontal_max = std::tan(p.max_tilt) * u_z;
+  if (horizontal > horizontal_max) {  // not in paper: the tilt limit
+    u.head<2>() *= horizontal_max / horizontal;
+    out.tilt_limited = true;
+  }
   const double cy = std::cos(yaw_ref), sy = std::sin(yaw_ref);
   // Eq (31): roll and pitch references.
   const double roll_arg = std::clamp((u(0) * sy - u(1) * cy) / u.norm(), -1.0, 1.0);

@@ -27,7 +27,7 @@ UavController::UavController(const Params& params, const UavState& initial, std:
       start_step_(start_step),
       next_step_(start_step),
       next_reference_(reference_.at(time(start_step))),
-      virtual_agent_(params.virtual_agent, params.pinning, initial.position(), initial.velocity()),
+      virtual_agent_(params.virtual_agent, params.pinning, initial.position(), Vec3::Zero()),
       observer_(params.observer, params.t_step, initial.x, initial.v),
       position_(params.position),
       attitude_(params.attitude),
@@ -95,6 +95,7 @@ UavController::Output UavController::step(std::int64_t k, const UavState& measur
       GuidanceLaw::compute(p_.guidance, pos.u_p, ref.yaw, measured.angles(), p_.airframe.mass);
   d.attitude_ref = g.attitude_ref;
   d.guidance_floored = g.floored;
+  d.tilt_limited = g.tilt_limited;
 
   // Attitude-reference derivatives: Eq (39) (TSC) or Eqs (32)-(33) (TOC).
   d.zeta1 = zeta1_.update(local, g.attitude_ref);

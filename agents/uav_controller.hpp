@@ -16,7 +16,7 @@
 //   TOC: backward differences (Eqs 32-33) saturated at 0.2 / 0.1 and f_bar = 1 (Eqs 29, 37).
 //   TSC: Algorithm 1 with t_diff = window t_step, same limits, and f_bar of Eq (40) (Eqs 41, 42).
 //
-// A restarted agent (start_step > 0) re-initialises from the measured state: x_bar = x_p, v_bar = v_p,
+// A restarted agent (start_step > 0) re-initialises from the measured state: x_bar = x_p, v_bar = 0,
 // x_hat = x, v_hat = v, W_hat = 0; its differentiator delays and f_bar(t) count from start_step.
 #include <cstdint>
 #include <limits>
@@ -89,6 +89,7 @@ class UavController {
     bool zeta1_saturated = false;
     bool zeta2_saturated = false;
     bool guidance_floored = false;     ///< a GuidanceLaw floor was active
+    bool tilt_limited = false;         ///< GuidanceLaw::Params::max_tilt was active
     bool motor_clipped = false;        ///< a motor force met Params::max_motor_force
   };
 
@@ -105,11 +106,15 @@ class UavController {
   };
 
   /// initial: the measured state at start_step (paper: k = 0 with everything but the position zero).
-  /// The virtual agent starts at the measured position with the measured velocity (Section 4: at rest at
-  /// k = 0).  On a restart mid-flight, starting it at rest instead made the position loop brake the UAV
-  /// towards a stopped plan, and some restarts never recovered: UAV 3 restarted at t = 5.17 s or 20.03 s
-  /// oscillated with growing amplitude and diverged (docs/faults.md, "Crash and restart").  A UAV that is
-  /// falling when its controller restarts is not recoverable either way (the hover failsafe).
+  /// The virtual agent starts at the measured position, at rest (Section 4: the UAVs start at rest, so
+  /// at k = 0 this is the paper's start).  On a restart mid-flight the position loop then brakes the UAV
+  /// towards the stopped plan, and the saturated plan (Eq 18, u_max = 0.2 m/s^2) brings it back to the
+  /// formation.  Starting the plan with the measured velocity instead left the plan itself to brake at
+  /// 0.2 m/s^2: after a 1.5 s command blackout of UAV 1 at 13.53 s (held command, then the level
+  /// failsafe, then the restart at 2.3 m/s) the plan overshot by 19 m and the formation error was still
+  /// 8.2 m at 100 s.  At rest, that run and 128 others of held commands, failsafes and restarts end
+  /// below 1.1 cm (docs/faults.md, "Crash and restart").  At rest needs GuidanceLaw's tilt limit: without
+  /// it the braking tilts the UAV into the growing x-pitch oscillation, and 12 of those 129 diverge.
   UavController(const Params& params, const UavState& initial, std::int64_t start_step = 0);
 
   const Params& params() const { return p_; }

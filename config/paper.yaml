@@ -68,6 +68,11 @@ differentiator: {t_diff_steps: 10, zeta1_max: 0.2, zeta2_max: 0.1, algorithm1: i
 
 introduction: {gamma1: 4.0, gamma2: 2.0}       # Eq (40)
 
+# Eq (31)'s safety limits, all not in paper and inactive in the paper's flight (which tilts at most
+# 7.1 deg): u_z floor [m/s^2], cos(phi) cos(theta) floor, and the commanded-tilt limit [deg] without
+# which a UAV knocked 0.3 rad off level can diverge (docs/deviations.md, item 10).
+guidance: {min_vertical_accel: 0.1, min_tilt_cosine: 0.2, max_tilt_deg: 20}
+
 # The multi-process DDS runner (hfc_launch, hfc_plant, hfc_agent, hfc_monitor).
 dds:
   domain: 0

@@ -416,6 +416,9 @@ Scenario parse_tree(const std::string& yaml_text, const std::string& source, con
     YamlMap g = top.map("guidance");
     g.read("min_vertical_accel", s.guidance.min_vertical_accel, false, positive());
     g.read("min_tilt_cosine", s.guidance.min_tilt_cosine, false, in_range(1e-3, 1.0));
+    double max_tilt_deg = s.guidance.max_tilt / kDegToRad;
+    g.read("max_tilt_deg", max_tilt_deg, false, in_range(0.1, 89.0));
+    s.guidance.max_tilt = max_tilt_deg * kDegToRad;
     g.finish();
   }
   {

@@ -44,8 +44,10 @@ grep -q "bad.yaml:uavs\[0\].mass: must be > 0" "$tmp/bad.txt" || fail "message: 
 [ $rc -eq 2 ] || fail "bad --variant exited $rc"
 "$sim" --help > /dev/null 2>&1 || fail "--help"
 
-# A diverging loop stops cleanly with exit 3 and diverged: true.
-sed 's/algorithm1: intent/algorithm1: literal/' "$src/config/paper.yaml" > "$tmp/literal.yaml"
+# A diverging loop stops cleanly with exit 3 and diverged: true (Algorithm 1 as printed, without the
+# tilt limit, turns non-finite at 34.7 s).
+sed -e 's/algorithm1: intent/algorithm1: literal/' -e 's/max_tilt_deg: 20/max_tilt_deg: 89/' \
+  "$src/config/paper.yaml" > "$tmp/literal.yaml"
 "$sim" --config "$tmp/literal.yaml" --duration 60 --out "$tmp/lit" > "$tmp/lit.txt" 2>&1; rc=$?
 [ $rc -eq 3 ] || fail "diverging run exited $rc, expected 3"
 grep -q '"diverged": true' "$tmp/lit/summary.json" || fail "diverged flag"

@@ -92,12 +92,25 @@ TEST(PaperScenario, TocChattersAtLeastFiveTimesMoreThanTscInTheFirst4s) {
 }
 
 TEST(PaperScenario, LiteralAlgorithm1LeavesTheThirtyDegreeEnvelope) {
-  // Algorithm 1 as printed differentiates to a tenth of the slope; the loop leaves +-30 deg.
-  const Outcome o = run("paper.yaml", {}, [](Scenario& s) {
-    s.differentiator.tsc_mode = agents::SmoothedDifferentiator::Mode::kLiteral;
-  });
-  EXPECT_TRUE(o.diverged || o.summary.max_roll_deg > 30.0 || o.summary.max_pitch_deg > 30.0);
-  EXPECT_GT(std::max(o.summary.max_roll_deg, o.summary.max_pitch_deg), 30.0);
+  // Algorithm 1 as printed differentiates to a tenth of the slope.  Without the tilt limit (89 deg) the
+  // loop leaves +-30 deg; with it (the default 20 deg) it stays finite but never converges: a limit cycle
+  // of metres, a thousand times the paper's bound.
+  for (const double tilt_deg : {89.0, 20.0}) {
+    static double tilt;
+    tilt = tilt_deg;
+    const Outcome o = run("paper.yaml", {}, [](Scenario& s) {
+      s.differentiator.tsc_mode = agents::SmoothedDifferentiator::Mode::kLiteral;
+      s.guidance.max_tilt = tilt * M_PI / 180.0;
+    });
+    if (tilt_deg > 30.0) {
+      EXPECT_TRUE(o.diverged || o.summary.max_roll_deg > 30.0 || o.summary.max_pitch_deg > 30.0);
+      EXPECT_GT(std::max(o.summary.max_roll_deg, o.summary.max_pitch_deg), 30.0);
+    } else {
+      EXPECT_FALSE(o.diverged);
+      EXPECT_GT(bound(o, "formation_error"), 0.5);
+      EXPECT_GT(bound(o, "delta_x_a"), 0.1);
+    }
+  }
 }
 
 TEST(PaperScenario, LongRunOptionStaysBoundedFor300s) {
@@ -107,14 +120,19 @@ TEST(PaperScenario, LongRunOptionStaysBoundedFor300s) {
 }
 
 TEST(PaperScenario, IdentityActivationHasAnAltitudeLimit) {
-  // Documents the limit of the faithful default: past z ~ 18 m the NN adaptation mode oscillates and,
-  // with the extrapolated-RK4 discretisation, the loop diverges well before 300 s (measured ~182 s).
+  // Documents the limit of the faithful default: past z ~ 18 m the NN adaptation mode oscillates.
+  // Without the tilt limit (89 deg) the loop turns non-finite well before 300 s (measured 167.9 s); with
+  // it (20 deg) it stays finite, but the formation error grows past 1 m from about 160 s.
   ScenarioOverrides o;
   o.duration = 300.0;
-  const Outcome out = run("paper.yaml", o);
-  EXPECT_TRUE(out.diverged);
-  EXPECT_GT(out.end_time, 120.0);
-  EXPECT_LT(out.end_time, 250.0);
+  const Outcome none = run("paper.yaml", o, [](Scenario& s) { s.guidance.max_tilt = 89.0 * M_PI / 180.0; });
+  EXPECT_TRUE(none.diverged);
+  EXPECT_GT(none.end_time, 120.0);
+  EXPECT_LT(none.end_time, 250.0);
+  const Outcome limited = run("paper.yaml", o);
+  EXPECT_FALSE(limited.diverged);
+  EXPECT_GT(bound(limited, "formation_error"), 1.0);
+  EXPECT_GT(bound(limited, "w_tilde"), 1.0);
 }
 
 TEST(PaperScenario, BidirectionalRingAlsoMeetsTheBounds) {
@@ -211,8 +229,8 @@ TEST(PaperScenario, MixedFaultsAreSurvived) {
 
 TEST(PaperScenario, ControllerRestartsMidFlightReConverge) {
   // Given UAV 3's controller restarted mid-flight (a 33-step state blackout, resync_after 20 ms), at
-  // t = 5.17 s and at 20.03 s, Then it re-converges.  With the virtual agent restarted at rest instead
-  // of at the measured velocity, both diverged (at 45 s and 54 s): netns_test.py netfaults found it.
+  // t = 5.17 s and at 20.03 s, Then it re-converges.  With the plan restarted at rest and no tilt limit,
+  // both diverged (at 45 s and 54 s): netns_test.py netfaults found it.
   for (const double t0 : {5.14, 20.0}) {
     static double start;
     start = t0;
@@ -251,19 +269,60 @@ TEST(PaperScenario, DropoutDemoShowsEveryFaultAndRecoversFromEach) {
   EXPECT_EQ(f.state.at(1).resyncs, 1u);
 }
 
-// Known defect, found 2026-12-21 (dds_netns_netfaults hung on it): UAV 1's command held by the plant for
-// 790 steps at t = 13.53 s, during the initial transient (shorter than command_timeout and resync_after,
-// so neither failsafe nor resync), and the loop diverges at t = 44.6 s.  The same cut at t = 20 s settles,
-// and a state-only blackout at 13.53 s does too.  Presumably the observer integrated 790 steps of an input
-// that was never applied (Eq 19) and W_hat adapted to the mismatch.  Enable this test with the fix
-// (UavAgent's state-link policy): it fails today.
-TEST(PaperScenario, DISABLED_AShortHeldCommandDuringTheTransientIsSurvived) {
+// Found 2026-12-21 (dds_netns_netfaults hung on it, dds_kill_restart failed on it): a UAV knocked off
+// level during the transient, by a command the plant held or by a restart, entered a growing x-pitch
+// oscillation and diverged 20-30 s later (9 of 81 command blackouts of 0.3-0.95 s in an hfc_sim sweep),
+// or its restarted plan overshot by metres.  Fixed by GuidanceLaw's tilt limit and the plan restarting at
+// rest (uav_controller.hpp); after the fix, 0 of 210 blackouts and restarts diverge.
+struct CommandBlackout {
+  int uav;
+  double from, to;
+  std::uint64_t held, failsafe;  ///< steps the plant held the last command / applied the failsafe
+  std::uint64_t resyncs;
+};
+
+Outcome fly_blackout(const CommandBlackout& c, double max_tilt_deg = 20.0) {
+  static CommandBlackout cut;
+  static double tilt;
+  cut = c;
+  tilt = max_tilt_deg;
   ScenarioOverrides o;
-  o.duration = 140.0;
-  const Outcome out = run("paper.yaml", o, [](Scenario& s) { s.faults.command_links[1].blackouts = {{13.53, 14.32}}; });
-  EXPECT_FALSE(out.diverged) << "diverged at t = " << out.end_time << " s";
-  EXPECT_EQ(out.faults.command.at(1).held, 790u);
-  EXPECT_LT(bound(out, "formation_error"), 0.05);
+  o.duration = 100.0;
+  return run("paper.yaml", o, [](Scenario& s) {
+    s.faults.command_links[cut.uav].blackouts = {{cut.from, cut.to}};
+    s.guidance.max_tilt = tilt * M_PI / 180.0;
+  });
+}
+
+TEST(PaperScenario, HeldCommandsAndFailsafesDuringTheTransientAreSurvived) {
+  // Given a command blackout during the transient, short (the plant holds the last command, under
+  // command_timeout = 1 s) or long (held for 1 s, then the level failsafe, then a controller restart),
+  // Then no UAV diverges and the formation error over 80-100 s is below 2 cm.
+  const CommandBlackout cases[] = {
+      {1, 13.53, 14.32, 790, 0, 0},    // diverged at 44.6 s without the tilt limit
+      {3, 20.0, 20.6, 600, 0, 0},      // diverged without the tilt limit
+      {1, 13.53, 15.03, 1000, 500, 1}, // the plan restarted at 2.3 m/s: 8.2 m at 100 s
+  };
+  for (const CommandBlackout& c : cases) {
+    const Outcome o = fly_blackout(c);
+    const std::string what = "UAV " + std::to_string(c.uav) + " cut over [" + std::to_string(c.from) + ", " +
+                             std::to_string(c.to) + ") s";
+    ASSERT_FALSE(o.diverged) << what << ": diverged at t = " << o.end_time << " s";
+    EXPECT_EQ(o.faults.command.at(c.uav).held, c.held) << what;
+    EXPECT_EQ(o.faults.command.at(c.uav).failsafe, c.failsafe) << what;
+    EXPECT_EQ(o.faults.state.at(c.uav).resyncs, c.resyncs) << what;
+    EXPECT_LT(bound(o, "formation_error"), 2e-2) << what;
+    EXPECT_LT(o.summary.max_pitch_deg, 30.0) << what;
+  }
+}
+
+TEST(PaperScenario, WithoutTheTiltLimitAShortHeldCommandDiverges) {
+  // The same 790 held steps with the tilt limit at 89 deg (in effect none): the growing x-pitch
+  // oscillation, non-finite at 44.6 s.  This is what the limit is for.
+  const Outcome o = fly_blackout({1, 13.53, 14.32, 790, 0, 0}, 89.0);
+  EXPECT_TRUE(o.diverged);
+  EXPECT_GT(o.end_time, 30.0);
+  EXPECT_LT(o.end_time, 60.0);
 }
 
 }  // namespace
