@@ -161,7 +161,7 @@ def case_settle(tmp):
 def case_rate(tmp):
     path = os.path.join(tmp, "n100.yaml")
     # A grid whose centre flies the paper's circle (measured: below 0.1 m from t = 11.1 s, bound 5.6e-4 m over
-    # 50..60 s).  A circle of 100 at 2 m would have r = 31.8 m and a 2.5 m/s reference, and diverges.
+    # 50..60 s).  A circle of 100 at 2 m would have r = 31.8 m and a 2.5 m/s reference, and fails (576 m at 30 s).
     generate(path, ["-n", "100", "--formation", "grid", "--spacing", "1.5", "--initial-spread", "1", "--graph", "knn",
                     "--k", "3", "--seed", "1"])
     s = fly(path, os.path.join(tmp, "n100"), 5.0)
