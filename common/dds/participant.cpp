@@ -4,6 +4,7 @@
 #include <ifaddrs.h>
 #include <net/if.h>
 #include <netinet/in.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/discovery_servers.hpp"
+#include "common/shm_ports.hpp"
 
 namespace hfc::dds {
 namespace {
@@ -209,6 +211,21 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
     if (auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t))
       udp->maxInitialPeersRange = std::max(udp->maxInitialPeersRange, range);
   qos.name(name);
+  if (cfg.transport == "shm" && qos.wire_protocol().participant_id < 0) {
+    // Never reopen an SHM port another process may still hold a stale mapping of (common/shm_ports.hpp).
+    // HFC_SHM_PARTICIPANT_ID=auto leaves the choice to Fast DDS, a number forces one (diagnostics).
+    const std::string forced = env_or("HFC_SHM_PARTICIPANT_ID", "");
+    const auto& pp = qos.wire_protocol().port;
+    const RtpsPorts ports{pp.portBase, pp.domainIDGain, pp.participantIDGain, pp.offsetd1, pp.offsetd3};
+    const int id = !forced.empty() ? (forced == "auto" ? -1 : std::stoi(forced))
+                                   : unused_participant_id(ports, cfg.domain, [](std::uint32_t port) {
+                                       struct stat st {};
+                                       for (const std::string& f : shm_port_files(port))
+                                         if (stat(("/dev/shm/" + f).c_str(), &st) == 0) return true;
+                                       return false;
+                                     });
+    if (id >= 0) qos.wire_protocol().participant_id = id;  // else Fast DDS picks one, as before
+  }
   const auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
   lease_ = static_cast<double>(lease.seconds) + 1e-9 * static_cast<double>(lease.nanosec);
   participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(cfg.domain), qos);

@@ -219,8 +219,9 @@ def kill_restart(bin_dir, domain):
     formation re-converges by the end.  From a restart the formation takes about as long to settle as from
     t = 0 (about 55 s), and a fast swarm flies on while the new process starts (it rejoined at t = 28-30 s on
     an idle machine): 120 s leave the last 20 s after it.  rebuild_after 4 s: a restarted agent that hears its
-    neighbours but nothing of the plant rebuilds its participant after 4 s, not 20 (once in CI, over SHM, the
-    plant never matched the new process).  HFC_KILL_RESTART_DURATION (at least 30 s) flies a shorter run
+    neighbours but nothing of the plant rebuilds its participant after 4 s, not 20.  Over SHM the restarted
+    process used to take the killed one's port, which the plant still had mapped, and never heard a state,
+    however often it rebuilt (docs/dds.md; common/shm_ports.hpp now gives it a fresh port).  HFC_KILL_RESTART_DURATION (at least 30 s) flies a shorter run
     that checks everything but the final bound, which needs the 120 s: the sanitizer tier flies 40 s."""
     duration = int(os.environ.get("HFC_KILL_RESTART_DURATION", "120"))
     check(duration >= 30, "HFC_KILL_RESTART_DURATION must be at least 30 s (the rejoin comes at t = 26-30 s)")
