@@ -308,7 +308,7 @@ bool AgentLockstep::begin_step(Seconds now, Result& r) {
   return true;
 }
 
-void AgentLockstep::finish_step(Seconds now) {
+bool AgentLockstep::finish_step(Seconds now) {
   const std::int64_t k = current_.step;
   waiting_errors_ = false;
   stage_ = Stage::kAwaitState;
@@ -318,9 +318,15 @@ void AgentLockstep::finish_step(Seconds now) {
       agent_->step(k, state_lost ? nullptr : &current_.state, state_lost || k == start_step_ || current_.command_applied);
   if (!o.valid) {
     ++invalid_inputs_;
+    if (o.fault == UavController::Fault::kNonFiniteOutput) {  // hfc_sim stops here too (SwarmSimulation)
+      log(LogLevel::kError, "diverged: UAV " + std::to_string(p_.uav_id) + ": no valid command at step " +
+                                std::to_string(k) + " (t = " + fmt("%.6f", static_cast<double>(k) * s_.t_step) +
+                                " s): non-finite command");
+      return false;
+    }
     log(LogLevel::kError, "step " + std::to_string(k) + ": no valid command (fault " +
                               std::to_string(static_cast<int>(o.fault)) + ")");
-    return;
+    return true;
   }
   // The error for step k + 1 first: by the time the plant has every command of step k and sends the
   // states of step k + 1, every neighbour's error for it is already on its way, so no agent waits for one.
@@ -332,6 +338,7 @@ void AgentLockstep::finish_step(Seconds now) {
   ++steps_;
   // Samples of step k the plant repeated while this agent computed it need no answer of their own.
   while (!states_.empty() && plausible_repeat(states_.front(), p_.uav_id, k)) states_.pop_front();
+  return true;
 }
 
 // ---- the protocol --------------------------------------------------------------------------------
@@ -439,7 +446,7 @@ AgentLockstep::Result AgentLockstep::poll(Seconds now) {
 
       case Stage::kAwaitErrors: {
         if (gather(current_.step)) {
-          finish_step(now);
+          if (!finish_step(now)) return end(kExitDiverged, AgentPhase::kDiverged, now);
           if (phase_ == AgentPhase::kReady || now - last_status_ > kStatusPeriod) send_status(AgentPhase::kRunning, now);
           continue;
         }

@@ -163,7 +163,8 @@ class AgentLockstep {
   bool gone(size_t j) const;
   bool gather(std::int64_t k);
   bool begin_step(Seconds now, Result& r);
-  void finish_step(Seconds now);
+  /// false: the controller diverged (a non-finite command), and the agent must end.
+  bool finish_step(Seconds now);
   void log(LogLevel l, const std::string& m) { out_.log(l, m); }
   EdgeHealthState edge_state(size_t j, Seconds now) const;
 

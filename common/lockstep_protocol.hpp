@@ -13,7 +13,10 @@ namespace hfc {
 using Seconds = double;
 
 enum class PlantPhase { kWaiting, kRunning, kDone, kFailed };
-enum class AgentPhase { kStarting, kReady, kRunning, kDone, kFailed };
+/// kDiverged: the agent's controller produced a non-finite command (UavController::Fault::kNonFiniteOutput).
+/// A retry cannot help (the controller did not advance), so the agent ends, and the plant ends the run as
+/// diverged: the DDS run stops at the same step as hfc_sim's.
+enum class AgentPhase { kStarting, kReady, kRunning, kDone, kFailed, kDiverged };
 
 /// Who wrote a sample: an opaque participant identity (the DDS GUID prefix).  A command for UAV i is
 /// accepted only from the participant that announced itself as UAV i's agent.

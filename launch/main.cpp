@@ -252,8 +252,10 @@ int main(int argc, char** argv) {
         log->warn("stopping: forwarding SIGTERM to every child");
         for (auto& c : children) c->signal(SIGTERM);
       }
-      // If the plant failed, the others cannot finish: stop them after a short grace time.
-      if (plant_failed_at && !stopping_since && Clock::now() - *plant_failed_at > std::chrono::seconds(3)) {
+      // If the plant failed, the others cannot finish: stop them after a grace time, long enough for the
+      // monitor to record the steps up to the failure and end on its own (StepAssembler: 4 s after the
+      // plant's FAILED status; a diverged run then says so in summary.json).
+      if (plant_failed_at && !stopping_since && Clock::now() - *plant_failed_at > std::chrono::seconds(8)) {
         stopping_since = Clock::now();
         for (auto& c : children) c->signal(SIGTERM);
       }

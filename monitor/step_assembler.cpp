@@ -178,7 +178,15 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
       // counted from the later of the end and the last recorded step, so that a lagging tail still lands.
       if (ended_at_ && now - std::max(*ended_at_ + kTailGrace, progress_at_) > kEndGrace) {
         if (*plant_phase_ == PlantPhase::kFailed)
-          return finish(std::move(r), plant_message_ == "diverged" ? kExitDiverged : kExitFailure, "plant failed: " + plant_message_, now);
+        {
+          // "diverged: <what>" (the plant's message) becomes summary.json's divergence, as hfc_sim's.
+          static const std::string kDiverged = "diverged";
+          if (plant_message_.rfind(kDiverged, 0) != 0)
+            return finish(std::move(r), kExitFailure, "plant failed: " + plant_message_, now);
+          const std::string what = plant_message_.size() > kDiverged.size() + 2 ? plant_message_.substr(kDiverged.size() + 2)
+                                                                                 : "plant failed: diverged";
+          return finish(std::move(r), kExitDiverged, what, now);
+        }
         return finish(std::move(r), kExitFailure,
                       "plant finished but only " + std::to_string(next_) + " of " + std::to_string(p_.total_steps) +
                           " steps arrived",
@@ -196,7 +204,8 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
   bool all_final = plant_phase_ == PlantPhase::kDone;
   for (int id = 1; id <= p_.n_uavs && all_final; ++id) {
     auto it = agents_.find(id);
-    all_final = it != agents_.end() && (it->second == AgentPhase::kDone || it->second == AgentPhase::kFailed);
+    all_final = it != agents_.end() && (it->second == AgentPhase::kDone || it->second == AgentPhase::kFailed ||
+                                             it->second == AgentPhase::kDiverged);
   }
   if (all_final || now - *final_wait_since_ > kFinalWait) return finish(std::move(r), kExitOk, "", now);
   r.wake_at = now + kPoll;

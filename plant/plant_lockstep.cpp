@@ -60,6 +60,7 @@ void PlantLockstep::on_agent_status(int uav_id, const ParticipantId& who, AgentP
     // A second participant claiming UAV i: accepted only once the first one is silent (a restart).
     const int p = agent_phase_[ui];
     const bool first_gone = p < 0 || p == static_cast<int>(AgentPhase::kDone) || p == static_cast<int>(AgentPhase::kFailed) ||
+                            p == static_cast<int>(AgentPhase::kDiverged) ||
                             now - agent_seen_[ui] > s_.dds.edge_lost_after;
     if (!first_gone) {
       if (rejected_logged_++ < kRejectLogs)
@@ -74,6 +75,7 @@ void PlantLockstep::on_agent_status(int uav_id, const ParticipantId& who, AgentP
   }
   agent_seen_[ui] = now;
   agent_phase_[ui] = static_cast<int>(phase);
+  if (phase == AgentPhase::kDiverged && diverged_uav_ == 0) diverged_uav_ = uav_id;
 }
 
 void PlantLockstep::on_command(int topic_uav, int uav_id, std::int64_t step, const Vec4& forces,
@@ -268,9 +270,10 @@ PlantLockstep::Result PlantLockstep::finish_step(Seconds now) {
   }
   out_.telemetry(t);
   if (!plant_.step(applied_)) {
-    log(LogLevel::kError, "diverged: non-finite state after step " + std::to_string(k) + " (t = " +
-                              fmt("%.3f", plant_.time()) + " s)");
-    return end(kExitDiverged, PlantPhase::kFailed, now, "diverged");
+    const std::string why = "diverged: non-finite state after step " + std::to_string(k) + " (t = " +
+                            fmt("%.3f", plant_.time()) + " s)";
+    log(LogLevel::kError, why);
+    return end(kExitDiverged, PlantPhase::kFailed, now, why);
   }
   ++rate_steps_;
   if (now - rate_mark_ > kStatusPeriod) {
@@ -310,6 +313,13 @@ PlantLockstep::Result PlantLockstep::poll(Seconds now) {
   // Time this process did not run (stopped) is not the agents': the deadline moves by it.
   Seconds gap = now - last_poll_;
   last_poll_ = now;
+  if (diverged_uav_ != 0 && stage_ != Stage::kEnded) {
+    // The agent's controller produced a non-finite command: the run ends here, as hfc_sim's does.
+    const std::string why = "diverged: UAV " + std::to_string(diverged_uav_) + ": no valid command at step " +
+                            std::to_string(current_) + " (t = " + fmt("%.6f", plant_.time()) + " s): non-finite command";
+    log(LogLevel::kError, why);
+    return end(kExitDiverged, PlantPhase::kFailed, now, why);
+  }
   for (;;) {
     switch (stage_) {
       case Stage::kEnded:

@@ -174,6 +174,7 @@ class PlantLockstep {
   std::vector<CommandMode> modes_;                      ///< what the last step applied
   std::vector<Vec4> applied_;
   bool rejoined_ = false;
+  int diverged_uav_ = 0;  ///< the UAV whose agent said AgentPhase::kDiverged (its owner), 0 for none
   bool repaired_this_step_ = false;
   std::uint64_t held_ = 0, deadline_misses_ = 0, rejected_ = 0, rejected_logged_ = 0, repairs_ = 0;
   RepairTimer repair_;

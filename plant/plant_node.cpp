@@ -279,7 +279,15 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   int finish(int code, const std::atomic<bool>& stop) {
     app::Heartbeat::instance().phase(code == kExitOk ? app::Heartbeat::Phase::kDone : app::Heartbeat::Phase::kFailed);
-    if (code != 0) return code;
+    if (code != 0) {
+      // The monitor and the agents end on this FAILED status (a diverged run: exit 3), and the monitor
+      // records the steps up to it: both must be delivered before the participant goes.
+      if (telemetry_writer &&
+          telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
+        logger_->warn("telemetry not acknowledged by the monitor within 10 s");
+      status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+      return code;
+    }
     std::unique_lock<std::mutex> lock(mutex);  // the listener may still file samples
     const std::vector<msg::UavState> finals = final_samples;
     if (!opt.stats_file.empty()) {

@@ -27,7 +27,8 @@ const std::vector<std::string> kRate{"m/s", "rad/s"};
 const std::vector<std::string> kAccel{"m/s^2", "rad/s^2"};
 
 const char* const kUavMode[] = {"UAV_FLYING", "UAV_HELD", "UAV_FAILSAFE"};
-const char* const kAgentPhase[] = {"AGENT_STARTING", "AGENT_READY", "AGENT_RUNNING", "AGENT_DONE", "AGENT_FAILED"};
+const char* const kAgentPhase[] = {"AGENT_STARTING", "AGENT_READY", "AGENT_RUNNING", "AGENT_DONE", "AGENT_FAILED",
+                                   "AGENT_DIVERGED"};
 const char* const kEdgeState[] = {"EDGE_ALIVE", "EDGE_STALE", "EDGE_LOST"};
 const char* const kPlantPhase[] = {"PLANT_WAITING", "PLANT_RUNNING", "PLANT_DONE", "PLANT_FAILED"};
 

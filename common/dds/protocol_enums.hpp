@@ -25,6 +25,7 @@ inline msg::AgentPhase to_msg(AgentPhase p) {
     case AgentPhase::kRunning: return msg::AgentPhase::AGENT_RUNNING;
     case AgentPhase::kDone: return msg::AgentPhase::AGENT_DONE;
     case AgentPhase::kFailed: return msg::AgentPhase::AGENT_FAILED;
+    case AgentPhase::kDiverged: return msg::AgentPhase::AGENT_DIVERGED;
   }
   return msg::AgentPhase::AGENT_FAILED;
 }
@@ -36,6 +37,7 @@ inline AgentPhase from_msg(msg::AgentPhase p) {
     case msg::AgentPhase::AGENT_RUNNING: return AgentPhase::kRunning;
     case msg::AgentPhase::AGENT_DONE: return AgentPhase::kDone;
     case msg::AgentPhase::AGENT_FAILED: return AgentPhase::kFailed;
+    case msg::AgentPhase::AGENT_DIVERGED: return AgentPhase::kDiverged;
   }
   return AgentPhase::kFailed;
 }

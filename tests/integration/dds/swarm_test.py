@@ -472,10 +472,43 @@ def monitor_pause(bin_dir, domain):
                   stopped_at, gaps, s["missing_steps"], len(dds_rows), len(dds_rows) - len(whole), partial, worst))
 
 
+def diverged(bin_dir, domain):
+    """A swarm whose controller diverges (Algorithm 1 as printed, without the tilt limit: UAV 5's command is
+    non-finite at step 34707) ends as hfc_sim's run does: at the same step, every recorded row equal to
+    hfc_sim's, the same divergence in summary.json, the plant and the monitor exiting 3, within seconds.
+    Before, the agent answered every repeat of that state with another invalid command and the swarm
+    stalled until it was killed (found 2026-12-21: still at step 34707 after 300 s)."""
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        cfg = overlay(tmp, "differentiator: {algorithm1: literal}\nguidance: {max_tilt_deg: 89}\n")
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", cfg, "--duration", "60", "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 3, "hfc_sim exited %d, expected 3 (diverged): %s" % (sim.returncode, sim.stderr))
+        started = time.monotonic()
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", "60", "--out", os.path.join(tmp, "dds"),
+                                             "--quiet"])
+        codes = procs.wait_all(240)
+        wall = time.monotonic() - started
+        log = os.path.join(tmp, "launch.log")
+        text = open(log).read()
+        check(codes["launch"] != 0, "hfc_launch exited 0 from a diverged run")
+        for name, code in (("plant", 3), ("monitor", 3), ("agent-5", 3)):
+            check("%s exited with code %d" % (name, code) in text, "%s did not exit %d:\n%s" % (name, code, harness.tail(log)))
+        s_sim = json.load(open(os.path.join(tmp, "sim", "summary.json")))
+        s_dds = json.load(open(os.path.join(tmp, "dds", "summary.json")))
+        check(s_dds["diverged"] and s_dds["stop_reason"] == "diverged", "summary: diverged %s, stop_reason %s" % (
+            s_dds["diverged"], s_dds["stop_reason"]))
+        check(s_dds["divergence"] == s_sim["divergence"], "divergence %r, hfc_sim's %r" % (
+            s_dds["divergence"], s_sim["divergence"]))
+        check(s_dds["steps"] == s_sim["steps"], "%d steps, hfc_sim %d" % (s_dds["steps"], s_sim["steps"]))
+        worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), os.path.join(tmp, "dds"))
+        print("diverged like hfc_sim at step %d (%s); %d rows equal (max relative difference %.3g); every process "
+              "ended %.1f s after the launch" % (s_dds["steps"], s_dds["divergence"], rows, worst, wall))
+
+
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
          "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause,
-         "plant_pause": plant_pause}
+         "plant_pause": plant_pause, "diverged": diverged}
 
 if __name__ == "__main__":
     harness.private_shm()

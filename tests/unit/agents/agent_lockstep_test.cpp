@@ -414,6 +414,24 @@ TEST_F(AgentLockstepTest, ThePlantFailedEndsWith1) {
   EXPECT_EQ(r.exit_code, 1);
 }
 
+TEST_F(AgentLockstepTest, AControllerThatDivergesEndsTheAgentWith3AndSaysSo) {
+  // Given a finite state the controller cannot answer finitely (1e308 m/s: its command overflows), Then
+  // the agent ends at once with exit 3 and a DIVERGED status (the plant then ends the run), instead of
+  // answering every repeat of that state with another invalid command.
+  ready();
+  fly(0);
+  StateSample st = state(1);
+  st.state.v(0) = 1e308;
+  m->on_error(0, error_of_1(1), now);
+  m->on_state(st, now);
+  const auto r = m->poll(now);
+  EXPECT_EQ(r.outcome, Outcome::kExit);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(out.statuses.back().phase, AgentPhase::kDiverged);
+  EXPECT_TRUE(out.logged("diverged: UAV 2: no valid command at step 1 (t = 0.001000 s): non-finite command"));
+  EXPECT_EQ(out.commands.size(), 1u);  // step 0's only
+}
+
 TEST_F(AgentLockstepTest, StatusTwiceASecondWithEdgeHealth) {
   ready();
   fly(0);

@@ -242,6 +242,17 @@ TEST_F(StepAssemblerTest, APlantThatFailedEndsWith3WhenItDiverged) {
   EXPECT_EQ(r.failure, "plant failed: diverged");
 }
 
+TEST_F(StepAssemblerTest, ThePlantsDivergenceMessageBecomesTheRunsDivergence) {
+  // As hfc_sim words it, so that the DDS run's summary.json "divergence" equals hfc_sim's.
+  whole(0);
+  a.on_plant(PlantPhase::kFailed, 1, "diverged: UAV 5: no valid command at step 1 (t = 0.001000 s): non-finite command",
+             now);
+  StepAssembler::Result r;
+  advance(now + 4.1, &r);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(r.failure, "UAV 5: no valid command at step 1 (t = 0.001000 s): non-finite command");
+}
+
 TEST_F(StepAssemblerTest, ThePlantDoneWithStepsMissingEndsWith1AfterRecordingTheTail) {
   for (std::int64_t k = 0; k < 10; ++k) whole(k);
   a.on_telemetry(telemetry(10));  // its diagnostics never come

@@ -101,6 +101,34 @@ TEST_F(PlantLockstepTest, WaitsForEveryAgentAndNamesTheMissingOnes) {
   EXPECT_EQ(out.statuses.back().message, "not ready: UAV 6 (no agent);");
 }
 
+TEST_F(PlantLockstepTest, AnAgentWhoseControllerDivergedEndsTheRunAsDiverged) {
+  // Given a run at step 3, When UAV 2's agent says DIVERGED (its controller's command was not finite),
+  // Then the plant ends at once with exit 3 and a FAILED status whose message names it as hfc_sim does;
+  // the steps already integrated stay recorded.
+  running();
+  for (std::int64_t k = 0; k < 3; ++k) {
+    all_commands(k);
+    m->poll(now);
+  }
+  ASSERT_EQ(m->steps(), 3);
+  m->on_agent_status(2, who(2), AgentPhase::kDiverged, 1002, now);
+  const auto r = m->poll(now);
+  EXPECT_EQ(r.outcome, Outcome::kExit);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_EQ(out.statuses.back().phase, PlantPhase::kFailed);
+  EXPECT_EQ(out.statuses.back().message, "diverged: UAV 2: no valid command at step 3 (t = 0.003000 s): non-finite command");
+  EXPECT_EQ(out.steps.size(), 3u);
+}
+
+TEST_F(PlantLockstepTest, ADivergedStatusFromAnImpostorEndsNothing) {
+  running();
+  m->on_agent_status(2, who(9), AgentPhase::kDiverged, 999, now);  // not UAV 2's agent
+  EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);
+  all_commands(0);
+  m->poll(now);
+  EXPECT_EQ(m->steps(), 1);
+}
+
 TEST_F(PlantLockstepTest, NotReadyNamesAgentsNotReadyUnmatchedReadersAndTheMonitor) {
   m.emplace(s, PlantLockstep::Params{}, out, now);
   for (int i = 1; i <= 6; ++i) m->on_agent_status(i, who(i), i == 2 ? AgentPhase::kStarting : AgentPhase::kReady, i, now);
