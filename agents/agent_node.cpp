@@ -279,6 +279,14 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       machine->on_state(st, now);
     }
     for (const msg::PlantStatus& m : in.plant) machine->on_plant_phase(dds::from_msg(m.phase()), now);
+    // Liveliness and deadline events before the errors taken in the same drain: a sample in hand is newer
+    // news than a deadline missed before it, so the edge ends ALIVE, not STALE.
+    for (size_t j = 0; j < edge_flags.size(); ++j) {
+      EdgeFlags& f = edge_flags[j];
+      if (f.liveliness_changed.exchange(false, std::memory_order_acq_rel))
+        machine->on_edge_liveliness(j, f.alive.load(std::memory_order_acquire));
+      if (f.deadline_missed.exchange(false, std::memory_order_acq_rel)) machine->on_edge_deadline(j, true);
+    }
     for (const auto& [j, m] : in.errors) {
       ErrorSample e;
       e.uav_id = m.uav_id();
@@ -286,12 +294,6 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       e.error = {dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
       if (m.has_previous()) e.previous = VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
       machine->on_error(j, e, now);
-    }
-    for (size_t j = 0; j < edge_flags.size(); ++j) {
-      EdgeFlags& f = edge_flags[j];
-      if (f.liveliness_changed.exchange(false, std::memory_order_acq_rel))
-        machine->on_edge_liveliness(j, f.alive.load(std::memory_order_acquire));
-      if (f.deadline_missed.exchange(false, std::memory_order_acq_rel)) machine->on_edge_deadline(j, true);
     }
   }
 

@@ -24,6 +24,23 @@ FaultReport FaultReport::for_graph(std::uint64_t seed, const FormationGraph& gra
   return rep;
 }
 
+void FaultReport::add_agent(int uav, const std::vector<std::pair<int, Edge>>& in_edges, const State& s) {
+  auto add = [](Link& to, const Link& l) {
+    to.dropped_iid += l.dropped_iid;
+    to.dropped_burst += l.dropped_burst;
+    to.dropped_blackout += l.dropped_blackout;
+  };
+  for (const auto& [from, e] : in_edges) {
+    Edge& to = edges[{from, uav}];
+    add(to, e);
+    to.stale_steps += e.stale_steps;
+  }
+  State& to = state[uav];
+  add(to, s);
+  to.predicted_steps += s.predicted_steps;
+  to.resyncs += s.resyncs;
+}
+
 void FaultReport::set_rejected(const std::uint64_t (&by_reason)[kCommandRejectReasons]) {
   for (int r = 1; r < kCommandRejectReasons; ++r) rejected[reject_name(static_cast<CommandReject>(r))] = by_reason[r];
 }

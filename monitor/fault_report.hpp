@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,10 @@ struct FaultReport {
   /// Every edge of the graph, and every UAV's command and state link, at zero (a complete report even
   /// before any count comes in).
   static FaultReport for_graph(std::uint64_t seed, const FormationGraph& graph);
+  /// Adds one agent's counts for UAV `uav`: its in-edges (by the neighbour they come from) and its state
+  /// link.  Counts add up, so a UAV whose agent restarted (a new process, or a rebuilt participant,
+  /// each counting from zero) is reported over the whole run: call once per generation.
+  void add_agent(int uav, const std::vector<std::pair<int, Edge>>& in_edges, const State& state);
   /// The plant's rejections by CommandReject (index 0, kNone, is not a reason).
   void set_rejected(const std::uint64_t (&by_reason)[kCommandRejectReasons]);
 

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <map>
+#include <tuple>
 #include <optional>
 #include <vector>
 
@@ -130,6 +131,7 @@ struct MonitorNode::Impl {
     for (const msg::AgentStatus& m : agent_statuses) {
       if (m.uav_id() < 1 || m.uav_id() > n) continue;
       agents[m.uav_id()] = m;
+      generations[{m.uav_id(), m.pid(), m.start_step()}] = m;
       a.on_agent(m.uav_id(), dds::from_msg(m.phase()));
     }
   }
@@ -180,14 +182,16 @@ struct MonitorNode::Impl {
   }
 
   /// The `faults` key of summary.json, from the agents' and the plant's latest status (their final
-  /// ones at the end of a run): the same numbers hfc_sim counts.
+  /// ones at the end of a run), summed over each agent's generations: the same numbers hfc_sim counts.
   FaultReport fault_report() const {
     FaultReport rep = FaultReport::for_graph(s.faults.seed, *s.graph);
-    for (const auto& [id, st] : agents) {
+    for (const auto& [key, st] : generations) {
+      std::vector<std::pair<int, FaultReport::Edge>> in_edges;
       for (const msg::EdgeHealth& h : st.edges())
-        rep.edges[{h.from_uav(), id}] = {{h.injected_iid(), h.injected_burst(), h.injected_blackout()}, h.stale_steps()};
+        in_edges.push_back({h.from_uav(), {{h.injected_iid(), h.injected_burst(), h.injected_blackout()}, h.stale_steps()}});
       const msg::StateLinkCounts& l = st.state_link();
-      rep.state[id] = {{l.injected_iid(), l.injected_burst(), l.injected_blackout()}, l.predicted_steps(), l.resyncs()};
+      rep.add_agent(std::get<0>(key), in_edges,
+                    {{l.injected_iid(), l.injected_burst(), l.injected_blackout()}, l.predicted_steps(), l.resyncs()});
     }
     if (plant) {
       for (const msg::CommandLinkCounts& c : plant->commands())
@@ -342,6 +346,9 @@ struct MonitorNode::Impl {
   std::vector<msg::AgentStatus> agent_statuses;
   std::optional<msg::PlantStatus> plant;
   std::map<int, msg::AgentStatus> agents;  // the latest status by UAV id
+  /// The latest status of each generation of each UAV's agent, by (UAV id, pid, start step): a restarted
+  /// process, or a rebuilt participant, counts its faults from zero.
+  std::map<std::tuple<int, std::int64_t, std::int64_t>, msg::AgentStatus> generations;
   std::vector<double> trend;               // formation error every kTrendPeriod of flight
   std::uint64_t held = 0, misses = 0;
   double step_rate = 0.0;

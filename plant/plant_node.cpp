@@ -116,14 +116,16 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   }
 
   /// Under `mutex`.
+  /// Statuses first: a restarted agent's status and first command often arrive in the same drain, and
+  /// the command is its owner's only once the status has claimed the UAV (else it counts as an impostor).
   void feed(const std::vector<Taken>& in, Seconds now) {
-    for (const Taken& t : in) {
+    for (const Taken& t : in)
       if (t.topic_uav == 0)
         machine->on_agent_status(t.status.uav_id(), t.who, dds::from_msg(t.status.phase()), t.status.pid(), now);
-      else
+    for (const Taken& t : in)
+      if (t.topic_uav != 0)
         machine->on_command(t.topic_uav, t.command.uav_id(), t.command.step(), dds::get<4>(t.command.motor_forces()),
                             t.who, now);
-    }
   }
 
   /// Polls the machine and files its result (under `mutex`); wakes the main thread when it must act.

@@ -98,13 +98,11 @@ monitor::FaultReport SwarmSimulation::fault_report() const {
   for (size_t i = 0; i < agents_.size(); ++i) {
     const int id = static_cast<int>(i) + 1;
     const agents::NeighbourFilter& f = agents_[i].neighbours();
+    std::vector<std::pair<int, monitor::FaultReport::Edge>> in_edges;
     for (size_t j = 0; j < f.size(); ++j) {
       const auto c = f.counts(j);
-      auto& e = rep.edges[{f.neighbour_id(j), id}];
-      e.dropped_iid = c.injected.dropped_iid;
-      e.dropped_burst = c.injected.dropped_burst;
-      e.dropped_blackout = c.injected.dropped_blackout;
-      e.stale_steps = c.stale_steps;
+      in_edges.push_back({f.neighbour_id(j), {{c.injected.dropped_iid, c.injected.dropped_burst, c.injected.dropped_blackout},
+                                              c.stale_steps}});
     }
     const auto c = arbiter_.counts(static_cast<int>(i));
     auto& cmd = rep.command[id];
@@ -115,7 +113,7 @@ monitor::FaultReport SwarmSimulation::fault_report() const {
     cmd.failsafe = c.failsafe;
     const auto a = agents_[i].counts();
     const auto& s = a.state_injected;
-    rep.state[id] = {s.dropped_iid, s.dropped_burst, s.dropped_blackout, a.predicted_steps, a.resyncs};
+    rep.add_agent(id, in_edges, {{s.dropped_iid, s.dropped_burst, s.dropped_blackout}, a.predicted_steps, a.resyncs});
   }
   std::uint64_t rejected[kCommandRejectReasons] = {};
   for (int r = 0; r < kCommandRejectReasons; ++r) rejected[r] = arbiter_.rejected(static_cast<CommandReject>(r));
