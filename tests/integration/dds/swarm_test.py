@@ -382,7 +382,8 @@ def plant_pause(bin_dir, domain):
         cfg = overlay(tmp, "dds: {step_timeout: 4.0}\n")  # rebuild_after 8 s; the monitor waits 12 s for a step
         out = os.path.join(tmp, "dds")
         log = os.path.join(tmp, "launch.log")
-        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--transport", "udp",
+        transport = os.environ.get("HFC_PLANT_PAUSE_TRANSPORT", "udp")  # shm: to measure docs/dds.md's stale port
+        launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--transport", transport,
                                              "--out", out])
         harness.wait_sim_time(log, 10.0, procs)
         m = re.search(r"started plant \(pid (\d+)\)", open(log).read())
