@@ -59,8 +59,10 @@ faults:
 # The formation takes about 55 s to settle again after a restart, as from t = 0 (hfc_sim).  The swarm flies
 # faster than real time while the container restarts: on 2026-12-21 agent 3 was back only at t = 35.5 s,
 # and at 100 s the formation had not settled again (0.47 m).  140 s leave the last 10 s well after it.
+# paper_long.yaml: past 120 s the paper's identity NN activation leaves its bounds (lossless, 9.9e-3 m over
+# 120-140 s; docs/deviations.md item 6), the norm-capped one does not (1.1e-4 m).
 RESTART_S = 140
-RESTART = ("extends: ../paper.yaml\nname: compose-restart\nsimulation: {duration: %d.0, bound_window: 10.0}\n"
+RESTART = ("extends: ../paper_long.yaml\nname: compose-restart\nsimulation: {duration: %d.0, bound_window: 10.0}\n"
            "dds: {step_timeout: 2.0}\n" % RESTART_S)
 
 

@@ -18,6 +18,10 @@ import time
 
 SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 PAPER = os.path.join(SOURCE, "config", "paper.yaml")
+# Flights past 120 s: the paper's identity NN activation leaves its bounds from about 130 s (its altitude
+# limit, docs/deviations.md item 6: lossless, the bound over 120-140 s is 9.9e-3 m), so they fly
+# paper_long.yaml (norm_capped, 1.1e-4 m at 140 s).
+PAPER_LONG = os.path.join(SOURCE, "config", "paper_long.yaml")
 
 
 def private_shm():

@@ -274,7 +274,7 @@ def netfaults(bin_dir, domain):
         print("logs in " + tmp)
         cfg = os.path.join(tmp, "scenario.yaml")
         with open(cfg, "w") as f:
-            f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % PAPER)
+            f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % harness.PAPER_LONG)  # 140 s: past paper.yaml's 120
         swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False)
         log = swarm.log()
         harness.wait_sim_time(log, 5.0, procs)
