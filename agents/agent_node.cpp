@@ -163,7 +163,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   void status(const AgentReport& r) override {
     // The last diagnostics go before the final status (the monitor waits for them by time: samples of
     // two writers are not ordered, but this way they are sent first).
-    if ((r.phase == AgentPhase::kDone || r.phase == AgentPhase::kFailed || r.phase == AgentPhase::kDiverged) && diag_writer && !diag_batch.empty()) {
+    if (is_final(r.phase) && diag_writer && !diag_batch.empty()) {
       dds::write(diag_writer, diag, *logger_);
       diag.steps().clear();
       diag_batch.flushed();

@@ -18,6 +18,9 @@ enum class PlantPhase { kWaiting, kRunning, kDone, kFailed };
 /// diverged: the DDS run stops at the same step as hfc_sim's.
 enum class AgentPhase { kStarting, kReady, kRunning, kDone, kFailed, kDiverged };
 
+/// An agent in this phase has ended: it sends nothing more, and a new process may take its UAV over.
+inline bool is_final(AgentPhase p) { return p == AgentPhase::kDone || p == AgentPhase::kFailed || p == AgentPhase::kDiverged; }
+
 /// Who wrote a sample: an opaque participant identity (the DDS GUID prefix).  A command for UAV i is
 /// accepted only from the participant that announced itself as UAV i's agent.
 using ParticipantId = std::array<std::uint8_t, 12>;

@@ -177,8 +177,7 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
       // The plant's last status can overtake the last steps' samples (other topics): a grace time,
       // counted from the later of the end and the last recorded step, so that a lagging tail still lands.
       if (ended_at_ && now - std::max(*ended_at_ + kTailGrace, progress_at_) > kEndGrace) {
-        if (*plant_phase_ == PlantPhase::kFailed)
-        {
+        if (*plant_phase_ == PlantPhase::kFailed) {
           // "diverged: <what>" (the plant's message) becomes summary.json's divergence, as hfc_sim's.
           static const std::string kDiverged = "diverged";
           if (plant_message_.rfind(kDiverged, 0) != 0)
@@ -204,8 +203,7 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
   bool all_final = plant_phase_ == PlantPhase::kDone;
   for (int id = 1; id <= p_.n_uavs && all_final; ++id) {
     auto it = agents_.find(id);
-    all_final = it != agents_.end() && (it->second == AgentPhase::kDone || it->second == AgentPhase::kFailed ||
-                                             it->second == AgentPhase::kDiverged);
+    all_final = it != agents_.end() && is_final(it->second);
   }
   if (all_final || now - *final_wait_since_ > kFinalWait) return finish(std::move(r), kExitOk, "", now);
   r.wake_at = now + kPoll;

@@ -59,9 +59,7 @@ void PlantLockstep::on_agent_status(int uav_id, const ParticipantId& who, AgentP
   if (owner_[ui] != who) {
     // A second participant claiming UAV i: accepted only once the first one is silent (a restart).
     const int p = agent_phase_[ui];
-    const bool first_gone = p < 0 || p == static_cast<int>(AgentPhase::kDone) || p == static_cast<int>(AgentPhase::kFailed) ||
-                            p == static_cast<int>(AgentPhase::kDiverged) ||
-                            now - agent_seen_[ui] > s_.dds.edge_lost_after;
+    const bool first_gone = p < 0 || is_final(static_cast<AgentPhase>(p)) || now - agent_seen_[ui] > s_.dds.edge_lost_after;
     if (!first_gone) {
       if (rejected_logged_++ < kRejectLogs)
         log(LogLevel::kWarn, "ignored a status claiming UAV " + std::to_string(uav_id) +

@@ -217,13 +217,22 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
     const std::string forced = env_or("HFC_SHM_PARTICIPANT_ID", "");
     const auto& pp = qos.wire_protocol().port;
     const RtpsPorts ports{pp.portBase, pp.domainIDGain, pp.participantIDGain, pp.offsetd1, pp.offsetd3};
-    const int id = !forced.empty() ? (forced == "auto" ? -1 : std::stoi(forced))
-                                   : unused_participant_id(ports, cfg.domain, [](std::uint32_t port) {
-                                       struct stat st {};
-                                       for (const std::string& f : shm_port_files(port))
-                                         if (stat(("/dev/shm/" + f).c_str(), &st) == 0) return true;
-                                       return false;
-                                     });
+    int id = -1;
+    if (!forced.empty() && forced != "auto") {
+      char* end = nullptr;
+      const long n = std::strtol(forced.c_str(), &end, 10);
+      if (*end != '\0' || end == forced.c_str() || n < 0 || n >= max_participant_ids(ports))
+        throw std::runtime_error("HFC_SHM_PARTICIPANT_ID: must be auto or a participant id in 0.." +
+                                 std::to_string(max_participant_ids(ports) - 1) + ", got '" + forced + "'");
+      id = static_cast<int>(n);
+    } else if (forced.empty()) {
+      id = unused_participant_id(ports, cfg.domain, [](std::uint32_t port) {
+        struct stat st {};
+        for (const std::string& f : shm_port_files(port))
+          if (stat(("/dev/shm/" + f).c_str(), &st) == 0) return true;
+        return false;
+      });
+    }
     if (id >= 0) qos.wire_protocol().participant_id = id;  // else Fast DDS picks one, as before
   }
   const auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
