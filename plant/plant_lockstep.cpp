@@ -121,12 +121,6 @@ int PlantLockstep::awaited() const {
   return a;
 }
 
-bool PlantLockstep::all_agents_done() const {
-  for (int p : agent_phase_)
-    if (p != static_cast<int>(AgentPhase::kDone)) return false;
-  return true;
-}
-
 std::string PlantLockstep::not_ready() const {
   std::string why;
   for (int i = 0; i < n_; ++i) {
@@ -173,25 +167,38 @@ PlantReport PlantLockstep::report(PlantPhase phase, const std::string& message) 
   return r;
 }
 
-void PlantLockstep::publish_states(bool final_step, bool repeat_missing, Seconds now) {
+PlantLockstep::RunStats PlantLockstep::run_stats() const {
+  std::vector<float> sorted = round_trip_us_;
+  std::sort(sorted.begin(), sorted.end());
+  auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+  return {wall_, pct(0.5), pct(0.99)};
+}
+
+StateOut PlantLockstep::state_of(int i, bool final_step) const {
+  const auto ui = static_cast<size_t>(i);
   StateOut st;
+  st.uav_id = i + 1;
   st.step = plant_.step_index();
   st.t = plant_.time();
   st.final_step = final_step;
+  st.state = plant_.state(i);
+  st.command_applied = modes_[ui] == CommandMode::kFresh;
+  st.agent_lost = lost_[ui] != 0;
+  return st;
+}
+
+void PlantLockstep::publish_states(bool final_step, bool repeat_missing, Seconds now) {
   for (int i = 0; i < n_; ++i) {
     const auto ui = static_cast<size_t>(i);
     if (repeat_missing && (commands_[ui].count(current_) || dropped_[ui].count(current_) || lost_[ui])) continue;
-    st.uav_id = i + 1;
-    st.state = plant_.state(i);
-    st.command_applied = modes_[ui] == CommandMode::kFresh;
-    st.agent_lost = lost_[ui] != 0;
-    out_.state(st, repeat_missing);
+    out_.state(state_of(i, final_step), repeat_missing);
   }
   last_states_ = now;
 }
 
 PlantLockstep::Result PlantLockstep::end(int code, PlantPhase phase, Seconds now, const std::string& message) {
   stage_ = Stage::kEnded;
+  exit_code_ = code;
   wall_ = now - t0_;
   send_status(phase, now, message);
   return {Outcome::kExit, code, now};
@@ -283,19 +290,20 @@ PlantLockstep::Result PlantLockstep::finish_step(Seconds now) {
   if (plant_.step_index() >= total_) {
     publish_states(true, false, now);
     wall_ = now - t0_;
-    std::vector<float> sorted = round_trip_us_;
-    std::sort(sorted.begin(), sorted.end());
-    auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))]; };
+    const RunStats rs = run_stats();
     char b[400];
     std::snprintf(b, sizeof b,
                   "done: %lld steps in %.2f s (%.0f steps/s, %.2fx real time), round trip p50 %.0f us p99 %.0f us, "
                   "%llu held, %llu deadline misses, %llu rejected, %llu repairs",
                   static_cast<long long>(total_), wall_, static_cast<double>(total_) / wall_,
-                  static_cast<double>(total_) * s_.t_step / wall_, pct(0.5), pct(0.99),
+                  static_cast<double>(total_) * s_.t_step / wall_, rs.p50_us, rs.p99_us,
                   static_cast<unsigned long long>(held_), static_cast<unsigned long long>(deadline_misses_),
                   static_cast<unsigned long long>(rejected_), static_cast<unsigned long long>(repairs_));
     log(LogLevel::kInfo, b);
-    return end(kExitOk, PlantPhase::kDone, now);
+    send_status(PlantPhase::kDone, now);
+    stage_ = Stage::kLinger;
+    linger_until_ = now + p_.linger;
+    return linger(now);
   }
   if (!lockstep_) {
     stage_ = Stage::kPacing;
@@ -305,13 +313,35 @@ PlantLockstep::Result PlantLockstep::finish_step(Seconds now) {
   return {Outcome::kContinue, 0, now};
 }
 
+PlantLockstep::Result PlantLockstep::linger(Seconds now) {
+  std::vector<int> waiting;
+  for (int i = 0; i < n_; ++i)
+    if (agent_phase_[static_cast<size_t>(i)] != static_cast<int>(AgentPhase::kDone)) waiting.push_back(i);
+  if (waiting.empty() || now >= linger_until_) {
+    if (!waiting.empty()) {
+      std::string uavs;
+      for (int i : waiting) uavs.append(" ").append(std::to_string(i + 1));  // (GCC 12 -Wrestrict: not " " + ...)
+      log(LogLevel::kWarn, "no DONE from the agent(s) of UAV(s)" + uavs + " within " + fmt("%.1f", p_.linger) +
+                               " s of the final state");
+    }
+    stage_ = Stage::kEnded;
+    exit_code_ = kExitOk;
+    return {Outcome::kExit, kExitOk, now};
+  }
+  if (now >= last_states_ + p_.final_repeat) {  // the same sum as the wake-up time below
+    for (int i : waiting) out_.state(state_of(i, true), true);
+    last_states_ = now;
+  }
+  return {Outcome::kContinue, 0, std::min(last_states_ + p_.final_repeat, linger_until_)};
+}
+
 // ---- the protocol --------------------------------------------------------------------------------
 
 PlantLockstep::Result PlantLockstep::poll(Seconds now) {
   // Time this process did not run (stopped) is not the agents': the deadline moves by it.
   Seconds gap = now - last_poll_;
   last_poll_ = now;
-  if (diverged_uav_ != 0 && stage_ != Stage::kEnded) {
+  if (diverged_uav_ != 0 && stage_ != Stage::kEnded && stage_ != Stage::kLinger) {
     // The agent's controller produced a non-finite command: the run ends here, as hfc_sim's does.
     const std::string why = "diverged: UAV " + std::to_string(diverged_uav_) + ": no valid command at step " +
                             std::to_string(current_) + " (t = " + fmt("%.6f", plant_.time()) + " s): non-finite command";
@@ -321,7 +351,10 @@ PlantLockstep::Result PlantLockstep::poll(Seconds now) {
   for (;;) {
     switch (stage_) {
       case Stage::kEnded:
-        return {Outcome::kExit, 0, now};
+        return {Outcome::kExit, exit_code_, now};
+
+      case Stage::kLinger:
+        return linger(now);
 
       case Stage::kWaitingReady: {
         const std::string why = not_ready();

@@ -19,7 +19,10 @@
 //             the first is silent for edge_lost_after, or done or failed (a restart).  A past step from the
 //             owner is a duplicate or a late answer and changes nothing, except that a lost agent that is
 //             back is waited for again from the next step.
-//   end       publish the final state (final_step) and DONE, exit 0; a non-finite state: FAILED, exit 3.
+//   end       publish the final state (final_step) and DONE; then linger: the final state is best effort,
+//             so it is published again every final_repeat to each UAV whose agent has not said DONE, until
+//             every agent has (or for `linger` at most), then exit 0.  A non-finite state, or an agent
+//             that says DIVERGED: FAILED, exit 3, at once.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -90,6 +93,8 @@ class PlantLockstep {
     bool expect_monitor = true;
     Seconds repair_min = 0.002;  ///< RepairTimer bounds [s]
     Seconds repair_max = 0.05;
+    Seconds linger = 2.0;         ///< after DONE: the final state reaches every agent, this long at most
+    Seconds final_repeat = 0.02;  ///< meanwhile it is published again this often
   };
 
   class Outputs {
@@ -124,25 +129,30 @@ class PlantLockstep {
   /// The step whose commands are being collected, and how many UAVs' commands for it are still awaited.
   std::int64_t current_step() const { return current_; }
   int awaited() const;
-  bool all_agents_done() const;
   std::int64_t steps() const { return plant_.step_index(); }
   std::uint64_t repairs() const { return repairs_; }
   std::uint64_t rejected() const { return rejected_; }
-  /// Per-step round trip (states out -> every command in) [us], and the wall time of the run [s].
-  const std::vector<float>& round_trips_us() const { return round_trip_us_; }
-  Seconds run_wall_time() const { return wall_; }
+  /// The run's figures: the wall time from the first step to the last [s], and the percentiles of the
+  /// per-step round trip (states out -> every command in) [us].
+  struct RunStats {
+    Seconds wall = 0.0;
+    double p50_us = 0.0, p99_us = 0.0;
+  };
+  RunStats run_stats() const;
   /// The status as of now (what is published once a second and at every phase change).
   PlantReport report(PlantPhase phase, const std::string& message = "") const;
 
  private:
-  enum class Stage { kWaitingReady, kCollecting, kPacing, kEnded };
+  enum class Stage { kWaitingReady, kCollecting, kPacing, kLinger, kEnded };
 
   std::string not_ready() const;
   void begin_step(Seconds now);
   bool complete(std::int64_t k) const;
   Result finish_step(Seconds now);
   void send_status(PlantPhase phase, Seconds now, const std::string& message = "");
+  StateOut state_of(int i, bool final_step) const;
   void publish_states(bool final_step, bool repeat_missing, Seconds now);
+  Result linger(Seconds now);
   Result end(int code, PlantPhase phase, Seconds now, const std::string& message = "");
   void log(LogLevel l, const std::string& m) { out_.log(l, m); }
 
@@ -159,7 +169,8 @@ class PlantLockstep {
   Stage stage_ = Stage::kWaitingReady;
   PlantPhase phase_ = PlantPhase::kWaiting;
   Seconds created_, t0_ = 0.0, last_poll_ = 0.0, deadline_ = 0.0, step_start_ = 0.0, last_states_ = 0.0;
-  Seconds status_at_ = -1e9, rate_mark_ = 0.0, wall_ = 0.0;
+  Seconds status_at_ = -1e9, rate_mark_ = 0.0, wall_ = 0.0, linger_until_ = 0.0;
+  int exit_code_ = 0;  ///< what kEnded repeats
   std::int64_t rate_steps_ = 0;
   double step_rate_ = 0.0;
   PlantMatching matching_;

@@ -31,8 +31,6 @@ namespace {
 
 constexpr Seconds kMaxWait = 0.001;          ///< a notification DDS never delivers costs at most this
 constexpr Seconds kTelemetryMaxAge = 0.05;   ///< telemetry batches: a live console lags this at most
-constexpr Seconds kLinger = 2.0;             ///< after the end: the final samples reach every agent
-constexpr Seconds kFinalRepeat = 0.02;       ///< the final state is repeated this often until then
 
 msg::UavMode to_msg(CommandMode m) {
   return m == CommandMode::kFresh ? msg::UavMode::UAV_FLYING
@@ -148,7 +146,6 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     dds::put<6>(state_sample.x(), st.state.x);
     dds::put<6>(state_sample.v(), st.state.v);
     dds::write(state_writers[static_cast<size_t>(st.uav_id - 1)], state_sample, *logger_);
-    if (st.final_step) final_samples.push_back(state_sample);
   }
 
   void telemetry(const TelemetryOut& t) override {
@@ -233,14 +230,6 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
                      outgoing.steps().front().step(), outgoing.steps().back().step(), matched(telemetry_writer));
   }
 
-  void drain_and_poll() {
-    std::vector<Taken> in;
-    for (fdds::DataReader* r : all_readers()) take(r, in);  // the safety net for a lost notification
-    std::lock_guard<std::mutex> lock(mutex);
-    feed(in, dds::monotonic_now());
-    step_machine(dds::monotonic_now());
-  }
-
   int run(const std::atomic<bool>& stop) {
     for (;;) {
       std::vector<Taken> in;
@@ -256,6 +245,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         matching = m;
       }
       PlantLockstep::Result r;
+      PlantPhase phase;
       {
         std::lock_guard<std::mutex> lock(mutex);
         const Seconds now = dds::monotonic_now();
@@ -263,6 +253,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         if (matching && machine->phase() == PlantPhase::kWaiting) machine->on_matching(*matching);
         step_machine(now);
         r = result;
+        phase = machine->phase();
         waiting.store(machine->phase() == PlantPhase::kWaiting, std::memory_order_release);
         main_wake_at = std::min({r.wake_at, now + kMaxWait, telemetry_batch.deadline()});
         if (machine->phase() == PlantPhase::kRunning && !running_logged) {
@@ -272,57 +263,35 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         }
         if (machine->steps() > 0) app::Heartbeat::instance().progress(machine->steps() - 1);
       }
-      flush_telemetry(r.outcome != PlantLockstep::Outcome::kContinue);
-      if (r.outcome == PlantLockstep::Outcome::kExit) return finish(r.exit_code, stop);
-      if (stop) return kExitInterrupted;
+      // Past the last step (DONE, lingering) every step's telemetry goes out at once.
+      flush_telemetry(r.outcome != PlantLockstep::Outcome::kContinue || phase != PlantPhase::kRunning);
+      if (r.outcome == PlantLockstep::Outcome::kExit) return finish(r.exit_code);
+      if (stop) return phase == PlantPhase::kDone ? finish(kExitOk) : kExitInterrupted;
       waker.wait_until(main_wake_at);
     }
   }
 
-  int finish(int code, const std::atomic<bool>& stop) {
+  /// After the machine's exit (DONE and its linger, or FAILED): the statistics, and the acknowledgements
+  /// (reliable delivery needs the writers alive until then: a monitor that lags would otherwise lose the
+  /// last steps, and on failure the monitor and the agents end on the FAILED status).
+  int finish(int code) {
     app::Heartbeat::instance().phase(code == kExitOk ? app::Heartbeat::Phase::kDone : app::Heartbeat::Phase::kFailed);
-    if (code != 0) {
-      // The monitor and the agents end on this FAILED status (a diverged run: exit 3), and the monitor
-      // records the steps up to it: both must be delivered before the participant goes.
-      if (telemetry_writer &&
-          telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
-        logger_->warn("telemetry not acknowledged by the monitor within 10 s");
-      status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-      return code;
-    }
-    std::unique_lock<std::mutex> lock(mutex);  // the listener may still file samples
-    const std::vector<msg::UavState> finals = final_samples;
-    if (!opt.stats_file.empty()) {
-      std::vector<float> sorted = machine->round_trips_us();
-      std::sort(sorted.begin(), sorted.end());
-      auto pct = [&](double q) { return sorted.empty() ? 0.0 : sorted[static_cast<size_t>(q * static_cast<double>(sorted.size() - 1))]; };
-      const double wall = machine->run_wall_time();
+    if (code == kExitOk && !opt.stats_file.empty()) {
+      std::lock_guard<std::mutex> lock(mutex);  // the listener may still file samples
+      const PlantLockstep::RunStats rs = machine->run_stats();
+      const double wall = rs.wall;
       const double steps = static_cast<double>(s.total_steps());
       const nlohmann::ordered_json j = {{"steps", s.total_steps()},          {"wall_s", wall},
                                         {"steps_per_s", steps / wall},        {"real_time_factor", steps * s.t_step / wall},
-                                        {"p50_us", pct(0.5)},                 {"p99_us", pct(0.99)},
+                                        {"p50_us", rs.p50_us},                {"p99_us", rs.p99_us},
                                         {"repairs", machine->repairs()},      {"transport", s.dds.transport}};
       std::ofstream(opt.stats_file) << j.dump() << "\n";
-    }
-    lock.unlock();
-    // The final state reaches every agent (it is best effort: repeated, every 20 ms) before anything
-    // else waits, then the telemetry is acknowledged by the monitor (reliable delivery needs the writer
-    // alive until then: a monitor that lags would otherwise lose the last steps).
-    const Seconds until = dds::monotonic_now() + kLinger;
-    while (dds::monotonic_now() < until && !stop) {
-      drain_and_poll();
-      lock.lock();
-      const bool done = machine->all_agents_done();
-      lock.unlock();
-      if (done) break;
-      for (msg::UavState m : finals) dds::write(state_writers[static_cast<size_t>(m.uav_id() - 1)], m, *logger_);
-      waker.wait_until(dds::monotonic_now() + kFinalRepeat);
     }
     if (telemetry_writer &&
         telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
       logger_->warn("telemetry not acknowledged by the monitor within 10 s");
     status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
-    return 0;
+    return code;
   }
 
   const Scenario& s;
@@ -349,7 +318,6 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   std::uint64_t flushes = 0;
 
   msg::UavState state_sample;
-  std::vector<msg::UavState> final_samples;
   msg::PlantTelemetryBatch batch, outgoing;
   RecordBatch telemetry_batch;
 };

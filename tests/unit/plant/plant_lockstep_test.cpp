@@ -278,22 +278,73 @@ TEST_F(PlantLockstepTest, TimeThePlantDidNotRunIsNotTheAgentsTime) {
   EXPECT_EQ(m->steps(), 1);
 }
 
-TEST_F(PlantLockstepTest, TheEndPublishesFinalStatesAndDone) {
+TEST_F(PlantLockstepTest, TheEndPublishesFinalStatesAndDoneAndLingersUntilEveryAgentIsDone) {
   running();
+  PlantLockstep::Result r;
   for (std::int64_t k = 0; k < 10; ++k) {
     all_commands(k);
-    const auto r = m->poll(now);
-    EXPECT_EQ(r.outcome, k < 9 ? Outcome::kContinue : Outcome::kExit) << "step " << k;
-    if (k == 9) {
-      EXPECT_EQ(r.exit_code, 0);
-    }
+    r = m->poll(now);
+    EXPECT_EQ(r.outcome, Outcome::kContinue) << "step " << k;
   }
   const auto finals = out.states_of_step(10);
   ASSERT_EQ(finals.size(), 6u);
-  EXPECT_TRUE(finals[0].final_step);
+  for (const StateOut& f : finals) EXPECT_TRUE(f.final_step);
   EXPECT_EQ(out.statuses.back().phase, PlantPhase::kDone);
+  EXPECT_EQ(m->phase(), PlantPhase::kDone);
   EXPECT_TRUE(out.logged("done: 10 steps"));
   EXPECT_EQ(out.steps.size(), 10u);
+  EXPECT_NEAR(r.wake_at, now + 0.02, 1e-12);  // the final state is best effort: it is sent again
+
+  // Agents 1-5 end; only UAV 6's final state is repeated, every 20 ms, flagged as a repeat.
+  for (int i = 1; i <= 5; ++i) m->on_agent_status(i, who(i), AgentPhase::kDone, 1000 + i, now);
+  out.states.clear();
+  const Seconds until = now + 0.105;
+  while (r.wake_at <= until) r = m->poll(now = r.wake_at);  // a node wakes when it is told to
+  EXPECT_EQ(r.outcome, Outcome::kContinue);
+  ASSERT_EQ(out.states.size(), 5u);  // at +20, +40, +60, +80, +100 ms
+  for (const auto& [st, repeat] : out.states) {
+    EXPECT_EQ(st.uav_id, 6);
+    EXPECT_EQ(st.step, 10);
+    EXPECT_TRUE(st.final_step);
+    EXPECT_TRUE(repeat);
+    EXPECT_EQ(st.state.x, finals[5].state.x);
+  }
+  // A status that is not UAV 6's owner's ends nothing; its owner's DONE ends the run at once.
+  m->on_agent_status(6, who(9), AgentPhase::kDone, 99, now);
+  EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);
+  m->on_agent_status(6, who(6), AgentPhase::kDone, 1006, now);
+  r = m->poll(now);
+  EXPECT_EQ(r.outcome, Outcome::kExit);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(m->poll(now + 1.0).exit_code, 0);
+  EXPECT_FALSE(out.logged("no DONE"));
+}
+
+TEST_F(PlantLockstepTest, TheLingerEndsAfterTwoSecondsNamingTheAgentsThatNeverSaidDone) {
+  running();
+  for (std::int64_t k = 0; k < 10; ++k) {
+    all_commands(k);
+    m->poll(now);
+  }
+  for (int i : {1, 2, 4, 5}) m->on_agent_status(i, who(i), AgentPhase::kDone, 1000 + i, now);
+  const Seconds done_at = now;
+  // A DIVERGED agent after DONE is too late to change the run (its state was final).
+  m->on_agent_status(3, who(3), AgentPhase::kDiverged, 1003, now);
+  EXPECT_EQ(advance(done_at + 1.99).outcome, Outcome::kContinue);
+  const auto r = advance(done_at + 2.5);
+  EXPECT_EQ(r.outcome, Outcome::kExit);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NEAR(now, done_at + 2.0, 0.011);
+  EXPECT_TRUE(out.logged("no DONE from the agent(s) of UAV(s) 3 6 within 2.0 s"));
+  EXPECT_EQ(out.statuses.back().phase, PlantPhase::kDone);
+}
+
+TEST_F(PlantLockstepTest, AnEndedRunRepeatsItsExitCode) {
+  running();
+  m->on_agent_status(2, who(2), AgentPhase::kDiverged, 1002, now);
+  EXPECT_EQ(m->poll(now).exit_code, 3);
+  EXPECT_EQ(m->poll(now + 1.0).outcome, Outcome::kExit);
+  EXPECT_EQ(m->poll(now + 1.0).exit_code, 3);
 }
 
 // Injected command-link losses are decisions: the plant never waits for those commands.
