@@ -46,6 +46,9 @@ AgentLockstep::AgentLockstep(const Scenario& s, const Params& p, Outputs& out, S
     const auto it = s.faults.edges.find({nb.index + 1, p.uav_id});
     if (it != s.faults.edges.end()) max_delay_ = std::max(max_delay_, it->second.delay_steps);
   }
+  for (int j = 0; j < s.size(); ++j)
+    for (const InNeighbour& nb : s.graph->in_neighbours(j))
+      if (nb.index == index_) ++out_degree_;
   edges_.resize(neighbours_.size());
   for (Edge& e : edges_) e.window_start = now;
   wants_.resize(neighbours_.size());
@@ -114,7 +117,21 @@ void AgentLockstep::on_edge_liveliness(size_t j, bool alive) {
 
 void AgentLockstep::on_edge_deadline(size_t j, bool missed) { edges_[j].deadline_missed = missed; }
 
-void AgentLockstep::on_matching(const std::string& missing) { missing_ = missing; }
+void AgentLockstep::on_matching(const AgentMatching& m) { missing_ = unmatched(m); }
+
+std::string AgentLockstep::unmatched(const AgentMatching& m) const {
+  std::string os;
+  if (!m.plant_state) os += " plant state writer;";
+  if (!m.plant_commands) os += " plant command reader;";
+  if (p_.rebuilt) return os;
+  if (m.error_readers < out_degree_)
+    os.append(" out-neighbours ").append(std::to_string(m.error_readers)).append("/").append(std::to_string(out_degree_)).append(";");
+  for (size_t j = 0; j < neighbours_.size(); ++j)
+    if (j >= m.in_edges.size() || !m.in_edges[j])
+      os.append(" virtual error of UAV ").append(std::to_string(neighbours_[j].index + 1)).append(";");
+  if (p_.expect_monitor && !m.monitor) os += " monitor;";
+  return os;
+}
 
 // ---- helpers -------------------------------------------------------------------------------------
 

@@ -60,6 +60,17 @@ struct ErrorSample {
   std::optional<VirtualError> previous;  ///< the error of step - 1 (fills a gap left by a lost sample)
 };
 
+/// What the adapter's discovery says (DDS matching), for the start-up check.  Matched readers count
+/// whoever they are: a topic tool reading this UAV's errors counts as an out-neighbour (one that missed
+/// the error of step 0 gets it again from the repair).
+struct AgentMatching {
+  bool plant_state = false;     ///< this UAV's state topic has a writer
+  bool plant_commands = false;  ///< its command topic has a reader
+  int error_readers = 0;        ///< readers of its virtual-error topic
+  std::vector<bool> in_edges;   ///< per in-neighbour (in_neighbours order): its error topic has a writer
+  bool monitor = false;         ///< the diagnostics topic has a reader
+};
+
 /// ALIVE / STALE / LOST of an in-edge, as its receiver reports it.
 enum class EdgeHealthState { kAlive, kStale, kLost };
 
@@ -120,8 +131,13 @@ class AgentLockstep {
   /// profile's deadline.
   void on_edge_liveliness(size_t edge, bool alive);
   void on_edge_deadline(size_t edge, bool missed);
-  /// The adapter's view of discovery: what is still unmatched ("" when every peer is matched).
-  void on_matching(const std::string& missing);
+  /// The adapter's view of discovery.
+  void on_matching(const AgentMatching& m);
+  /// What `m` still lacks before READY, as the log names it ("" when nothing): the plant's state writer
+  /// and command reader; unless rebuilt (a rebuilt node rejoins with every neighbour taken as lost, and
+  /// a neighbour or a monitor gone for good must not keep it out) also a reader per out-neighbour, a
+  /// writer per in-neighbour, and with a monitor expected, the monitor.
+  std::string unmatched(const AgentMatching& m) const;
 
   /// Runs the protocol as far as the samples received allow.
   Result poll(Seconds now);
@@ -174,6 +190,7 @@ class AgentLockstep {
   int index_;
   bool lockstep_;
   std::vector<InNeighbour> neighbours_;
+  int out_degree_ = 0;  ///< UAVs that receive this one's errors
   std::optional<UavAgent> agent_;
   std::int64_t max_delay_ = 0;
 

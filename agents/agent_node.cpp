@@ -3,7 +3,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -31,7 +30,6 @@ namespace {
 constexpr Seconds kMaxWait = 0.001;          ///< a notification DDS never delivers costs at most this
 constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live console lags this at most
 constexpr Seconds kAckWait = 10.0;            ///< at the end: the monitor acknowledges the last batch
-constexpr auto kInterfacePoll = std::chrono::milliseconds(100);  ///< how often a rebuild looks for its interface
 
 msg::EdgeState to_msg(EdgeHealthState s) {
   return s == EdgeHealthState::kAlive ? msg::EdgeState::EDGE_ALIVE
@@ -52,9 +50,6 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
         edge_flags(neighbours.size()),
         diag_batch(RecordBatch::steps_for(sizeof(msg::AgentDiagnostics)), kDiagnosticsMaxAge) {
     using namespace hfc::msg;
-    for (int j = 0; j < scenario.size(); ++j)
-      for (const InNeighbour& nb : scenario.graph->in_neighbours(j))
-        if (nb.index == options.uav_id - 1) ++out_degree;
     state_reader = participant.reader<UavStatePubSubType>(dds::state_topic(opt.uav_id), dds::kLockstepProfile);
     command_writer = participant.writer<MotorCommandPubSubType>(dds::command_topic(opt.uav_id), dds::kLockstepProfile);
     error_writer = participant.writer<VirtualErrorPubSubType>(dds::virtual_error_topic(opt.uav_id), dds::kErrorProfile);
@@ -140,9 +135,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     dds::put<3>(m.delta_x_a(), d.delta_x_a);
     dds::put<3>(m.s_a(), d.s_a_hat);
     m.intro(d.intro);
-    m.flags(static_cast<uint16_t>((d.virtual_saturated ? 1 : 0) | (d.zeta1_saturated ? 2 : 0) |
-                                  (d.zeta2_saturated ? 4 : 0) | (d.guidance_floored ? 8 : 0) |
-                                  (d.tilt_limited ? 16 : 0)));
+    m.flags(d.flags());
     diag.steps().push_back(std::move(m));
     diag_batch.added(dds::monotonic_now());
   }
@@ -227,20 +220,14 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     return st.current_count;
   }
 
-  /// What is still missing before READY; empty when ready.  A rebuilt node needs the plant only: it
-  /// rejoins with every neighbour taken as lost until its errors arrive, and a neighbour or a monitor
-  /// that is gone for good must not keep it out.
-  std::string missing() const {
-    std::ostringstream os;
-    if (matched_count(state_reader) < 1) os << " plant state writer;";
-    if (matched_count(command_writer) < 1) os << " plant command reader;";
-    if (opt.rebuilt) return os.str();
-    if (matched_count(error_writer) < out_degree)
-      os << " out-neighbours " << matched_count(error_writer) << "/" << out_degree << ";";
-    for (size_t j = 0; j < error_readers.size(); ++j)
-      if (matched_count(error_readers[j]) < 1) os << " virtual error of UAV " << neighbours[j].index + 1 << ";";
-    if (diag_writer && matched_count(diag_writer) < 1) os << " monitor;";
-    return os.str();
+  AgentMatching matching() const {
+    AgentMatching m;
+    m.plant_state = matched_count(state_reader) >= 1;
+    m.plant_commands = matched_count(command_writer) >= 1;
+    m.error_readers = matched_count(error_writer);
+    for (fdds::DataReader* r : error_readers) m.in_edges.push_back(matched_count(r) >= 1);
+    m.monitor = diag_writer && matched_count(diag_writer) >= 1;
+    return m;
   }
 
   /// Samples taken from readers (without `mutex`), to be fed to the machine (with it).
@@ -314,14 +301,14 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       for (fdds::DataReader* r : all_readers()) take(r, in);
       // Discovery is asked before `mutex` is taken: the status calls take the readers' mutexes, which a
       // listener holds while it waits for `mutex`.
-      std::optional<std::string> unmatched;
-      if (starting.load(std::memory_order_acquire)) unmatched = missing();
+      std::optional<AgentMatching> matched;
+      if (starting.load(std::memory_order_acquire)) matched = matching();
       AgentLockstep::Result r;
       {
         std::lock_guard<std::mutex> lock(mutex);
         const Seconds now = dds::monotonic_now();
         feed(in, now);
-        if (unmatched && machine->phase() == AgentPhase::kStarting) machine->on_matching(*unmatched);
+        if (matched && machine->phase() == AgentPhase::kStarting) machine->on_matching(*matched);
         step_machine(now);
         r = result;
         starting.store(machine->phase() == AgentPhase::kStarting, std::memory_order_release);
@@ -365,7 +352,6 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   std::shared_ptr<spdlog::logger> logger_;
   dds::Participant participant;
   std::vector<InNeighbour> neighbours;
-  int out_degree = 0;  ///< UAVs that receive from this one
   std::optional<AgentLockstep> machine;
 
   fdds::DataReader* state_reader = nullptr;
@@ -402,21 +388,26 @@ AgentNode::~AgentNode() = default;
 int AgentNode::run(const std::atomic<bool>& stop) { return impl_->run(stop); }
 std::uint64_t AgentNode::steps() const { return impl_->machine->steps(); }
 
-bool AgentNode::wait_for_interface(const Scenario& scenario, const std::atomic<bool>& stop, spdlog::logger& log) {
-  if (dds::interface_up(scenario.dds)) return true;
-  log.warn("waiting for an interface that is up with {} before rebuilding", dds::bound_address(scenario.dds));
-  const Seconds until = dds::monotonic_now() + scenario.dds.ready_timeout;
-  while (!dds::interface_up(scenario.dds)) {
-    if (stop) return false;
-    if (dds::monotonic_now() > until) {
-      log.error("no interface came up with {} within {:.0f} s", dds::bound_address(scenario.dds),
-                scenario.dds.ready_timeout);
-      return false;
+bool AgentNode::wait_for_interface(const Scenario& scenario, RebuildPolicy& policy, const std::atomic<bool>& stop,
+                                   spdlog::logger& log) {
+  for (;;) {
+    const bool first_wait = !policy.waited();
+    switch (policy.interface(dds::interface_up(scenario.dds), dds::monotonic_now())) {
+      case RebuildPolicy::Interface::kUp:
+        if (policy.waited()) log.info("{} is up again", dds::bound_address(scenario.dds));
+        return true;
+      case RebuildPolicy::Interface::kGiveUp:
+        log.error("no interface came up with {} within {:.0f} s", dds::bound_address(scenario.dds),
+                  scenario.dds.ready_timeout);
+        return false;
+      case RebuildPolicy::Interface::kWait:
+        if (first_wait)
+          log.warn("waiting for an interface that is up with {} before rebuilding", dds::bound_address(scenario.dds));
+        break;
     }
-    std::this_thread::sleep_for(kInterfacePoll);
+    if (stop) return false;
+    std::this_thread::sleep_for(std::chrono::duration<double>(RebuildPolicy::kInterfacePoll));
   }
-  log.info("{} is up again", dds::bound_address(scenario.dds));
-  return true;
 }
 
 }  // namespace hfc::agents

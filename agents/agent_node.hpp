@@ -1,26 +1,17 @@
 #pragma once
-// DDS adapter of one UAV's controller (hfc_agent).  It turns samples into core types, calls
-// UavController, and publishes; it contains no control math.
-//
-// Lockstep protocol (identical to hfc_sim's order, so the two runs are equal):
-//   start-up  publish the virtual error for step 0, wait until the plant and every in-neighbour are
-//             matched, report READY
-//   step k    on the plant's state for step k, wait for every in-neighbour's error for step k, run
-//             UavController::step, publish the motor command and diagnostics for step k, then this
-//             UAV's virtual error for step k + 1
-//   end       on the plant's final state, report DONE and return 0
-//   cut off   flying, no state for dds.rebuild_after, or only states saying that this agent's commands
-//             do not reach the plant (UavState.agent_lost): report FAILED and return kRebuild.  The
-//             caller builds a new node, with a new participant, which rejoins as a restarted agent does.
-//             (Fast DDS 2.9.1's discovery server can keep a participant whose lease expired during a cut
-//             without its endpoints, so that nothing ever matches them again: docs/dds.md.)
-// Real-time mode does not wait for neighbours: it uses the newest error each has sent for a step <= k.
+// DDS adapter of one UAV's controller (hfc_agent): its readers' samples become AgentLockstep's events,
+// and its decisions become samples.  The protocol (start-up, steps, repair, end, cut-off, rejoin) is
+// AgentLockstep's (agents/agent_lockstep.hpp); when to rebuild a cut-off node is RebuildPolicy's.  It
+// contains no control math and no protocol rule.
+// (Fast DDS 2.9.1's discovery server can keep a participant whose lease expired during a cut without its
+// endpoints, so that nothing ever matches them again: hence a new participant after a cut; docs/dds.md.)
 #include <atomic>
 #include <cstdint>
 #include <memory>
 
 #include <spdlog/logger.h>
 
+#include "agents/rebuild_policy.hpp"
 #include "scenario/scenario.hpp"
 
 namespace hfc::agents {
@@ -47,9 +38,10 @@ class AgentNode {
   /// Control steps this node has run.
   std::uint64_t steps() const;
 
-  /// Before a rebuild: waits (at most dds.ready_timeout) until this host's DDS interface is up, since a
-  /// participant built while it is down never communicates.  False on a timeout or a stop request.
-  static bool wait_for_interface(const Scenario& scenario, const std::atomic<bool>& stop, spdlog::logger& log);
+  /// Before a rebuild: waits, as `policy` says, until this host's DDS interface is up.  False when the
+  /// policy gives up or on a stop request.
+  static bool wait_for_interface(const Scenario& scenario, RebuildPolicy& policy, const std::atomic<bool>& stop,
+                                 spdlog::logger& log);
 
  private:
   struct Impl;

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "agents/agent_node.hpp"
+#include "agents/rebuild_policy.hpp"
 #include "app/process_main.hpp"
 
 int main(int argc, char** argv) {
@@ -25,10 +26,9 @@ int main(int argc, char** argv) {
     }
     const auto& stop = hfc::app::stop_flag();
     try {
-      // A node cut off from the plant asks for a new one (a new participant, which rejoins); three in a
-      // row that never fly a step mean the plant is not coming back.
-      constexpr int kMaxIdleRebuilds = 3;
-      for (int idle_rebuilds = 0;;) {
+      // A node cut off from the plant asks for a new one (agents/rebuild_policy.hpp says when to stop).
+      hfc::agents::RebuildPolicy policy(scenario->dds.ready_timeout);
+      for (;;) {
         std::uint64_t steps = 0;
         try {
           hfc::agents::AgentNode node(*scenario, opt, log);
@@ -39,13 +39,12 @@ int main(int argc, char** argv) {
           if (!opt.rebuilt) throw;
           log->warn("rebuilding failed: {}", e.what());  // a link that flapped again: try again
         }
-        idle_rebuilds = steps > 0 ? 0 : idle_rebuilds + 1;
-        if (idle_rebuilds >= kMaxIdleRebuilds) {
-          log->error("cut off from the plant: {} rebuilt participants in a row flew no step", idle_rebuilds);
+        if (!policy.node_ended(steps)) {
+          log->error("cut off from the plant: {} rebuilt participants in a row flew no step", policy.idle());
           return hfc::app::kTimeout;
         }
         opt.rebuilt = true;
-        if (!hfc::agents::AgentNode::wait_for_interface(*scenario, stop, *log))
+        if (!hfc::agents::AgentNode::wait_for_interface(*scenario, policy, stop, *log))
           return stop ? hfc::app::kInterrupted : hfc::app::kTimeout;
       }
     } catch (const std::exception& e) {

@@ -91,6 +91,14 @@ class UavController {
     bool guidance_floored = false;     ///< a GuidanceLaw floor was active
     bool tilt_limited = false;         ///< GuidanceLaw::Params::max_tilt was active
     bool motor_clipped = false;        ///< a motor force met Params::max_motor_force
+
+    /// The booleans as AgentDiagnostics.flags carries them: bit 0 Eq (18) active, 1 zeta_1 clipped,
+    /// 2 zeta_2 clipped, 3 a guidance floor, 4 the tilt limit, 5 a motor force clipped.
+    std::uint16_t flags() const {
+      return static_cast<std::uint16_t>((virtual_saturated ? 1 : 0) | (zeta1_saturated ? 2 : 0) |
+                                        (zeta2_saturated ? 4 : 0) | (guidance_floored ? 8 : 0) |
+                                        (tilt_limited ? 16 : 0) | (motor_clipped ? 32 : 0));
+    }
   };
 
   /// Why a step produced no command.

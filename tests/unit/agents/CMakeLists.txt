@@ -7,3 +7,5 @@ hfc_unit_test(hfc_agents_test
 hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_uav_agent hfc_config)
 # The agent's side of the lockstep protocol, with a fake clock.
 hfc_unit_test(hfc_agent_lockstep_test SOURCES agent_lockstep_test.cpp LIBS hfc_agent_lockstep hfc_config)
+# When a cut-off agent rebuilds its participant (agents/main.cpp), with a fake clock.
+hfc_unit_test(hfc_rebuild_policy_test SOURCES rebuild_policy_test.cpp LIBS hfc_common)

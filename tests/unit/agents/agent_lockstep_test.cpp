@@ -54,13 +54,16 @@ class AgentLockstepTest : public testing::Test {
     p.uav_id = 2;
     p.rebuilt = rebuilt;
     m.emplace(s, p, out, now);
-    m->on_matching("");
+    m->on_matching(all_matched());
     m->on_plant_phase(PlantPhase::kWaiting, now);  // its TRANSIENT_LOCAL status comes with the match
     m->poll(now);
     now += 0.25;  // the settling time (0.2 s) passes with the plant still waiting
     m->poll(now);
     return *m;
   }
+
+  /// Every peer of UAV 2 in the paper's ring matched: the plant, UAV 3 reading, UAV 1 writing, a monitor.
+  static AgentMatching all_matched() { return {true, true, 1, {true}, true}; }
 
   StateSample state(std::int64_t k, bool lost = false) const {
     StateSample st;
@@ -97,12 +100,14 @@ TEST_F(AgentLockstepTest, StartsReadyWithTheErrorOfStep0OnceMatched) {
   AgentLockstep::Params p;
   p.uav_id = 2;
   m.emplace(s, p, out, now);
-  m->on_matching(" plant state writer;");
+  AgentMatching no_plant = all_matched();
+  no_plant.plant_state = false;
+  m->on_matching(no_plant);
   EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);
   EXPECT_TRUE(out.errors.empty());
   ASSERT_EQ(out.statuses.size(), 1u);
   EXPECT_EQ(out.statuses[0].phase, AgentPhase::kStarting);
-  m->on_matching("");
+  m->on_matching(all_matched());
   m->poll(now + 0.1);  // matched: 0.2 s for the plant's status to say whether it runs already
   m->poll(now + 0.25);
   EXPECT_TRUE(out.errors.empty());
@@ -117,7 +122,9 @@ TEST_F(AgentLockstepTest, NotMatchedWithinTheReadyTimeoutFailsWith4NamingWhatIsM
   AgentLockstep::Params p;
   p.uav_id = 2;
   m.emplace(s, p, out, now);
-  m->on_matching(" virtual error of UAV 1;");
+  AgentMatching no_edge = all_matched();
+  no_edge.in_edges = {false};
+  m->on_matching(no_edge);
   EXPECT_EQ(m->poll(now + s.dds.ready_timeout - 0.1).outcome, Outcome::kContinue);
   const auto r = m->poll(now + s.dds.ready_timeout + 0.1);
   EXPECT_EQ(r.outcome, Outcome::kExit);
@@ -131,8 +138,59 @@ TEST_F(AgentLockstepTest, ARebuiltNodeNotReadyAsksForAnotherRebuild) {
   p.uav_id = 2;
   p.rebuilt = true;
   m.emplace(s, p, out, now);
-  m->on_matching(" plant command reader;");
+  m->on_matching({true, false, 0, {false}, false});
   EXPECT_EQ(m->poll(now + s.dds.ready_timeout + 0.1).outcome, Outcome::kRebuild);
+  EXPECT_TRUE(out.logged("still unmatched: plant command reader;"));
+}
+
+// The start-up check follows the graph: UAV 2 here receives from UAVs 1 and 3 and sends to 1, 3 and 4.
+class AgentMatchingTest : public AgentLockstepTest {
+ protected:
+  AgentMatchingTest()
+      : AgentLockstepTest("graph:\n  adjacency:\n    - [0, 1, 0, 0, 0, 1]\n    - [1, 0, 1, 0, 0, 0]\n"
+                          "    - [0, 1, 0, 0, 0, 0]\n    - [0, 1, 1, 0, 0, 0]\n    - [0, 0, 0, 1, 0, 0]\n"
+                          "    - [0, 0, 0, 0, 1, 0]\n") {}
+  std::string unmatched(const AgentMatching& mt, bool rebuilt = false, bool monitor = true) {
+    AgentLockstep::Params p;
+    p.uav_id = 2;
+    p.rebuilt = rebuilt;
+    p.expect_monitor = monitor;
+    return AgentLockstep(s, p, out, now).unmatched(mt);
+  }
+};
+
+TEST_F(AgentMatchingTest, NamesEveryPeerTheGraphSaysIsMissing) {
+  EXPECT_EQ(unmatched({true, true, 3, {true, true}, true}), "");
+  EXPECT_EQ(unmatched({false, false, 0, {false, false}, false}),
+            " plant state writer; plant command reader; out-neighbours 0/3; virtual error of UAV 1; virtual error of "
+            "UAV 3; monitor;");
+  EXPECT_EQ(unmatched({true, true, 2, {true, false}, true}), " out-neighbours 2/3; virtual error of UAV 3;");
+  EXPECT_EQ(unmatched({true, true, 4, {true, true}, true}), "");  // a topic tool reading counts too
+  EXPECT_EQ(unmatched({true, true, 3, {true}, true}), " virtual error of UAV 3;");  // an edge not reported
+}
+
+TEST_F(AgentMatchingTest, WithoutAMonitorExpectedNoneIsWaitedFor) {
+  EXPECT_EQ(unmatched({true, true, 3, {true, true}, false}, false, false), "");
+  EXPECT_EQ(unmatched({true, true, 3, {true, true}, false}, false, true), " monitor;");
+}
+
+TEST_F(AgentMatchingTest, ARebuiltNodeWaitsForThePlantOnly) {
+  EXPECT_EQ(unmatched({true, true, 0, {false, false}, false}, true), "");
+  EXPECT_EQ(unmatched({false, true, 0, {false, false}, false}, true), " plant state writer;");
+}
+
+TEST_F(AgentMatchingTest, MatchedTheMachineSettlesAndIsReady) {
+  AgentLockstep::Params p;
+  p.uav_id = 2;
+  m.emplace(s, p, out, now);
+  m->on_matching({true, true, 2, {true, true}, true});
+  m->on_plant_phase(PlantPhase::kWaiting, now);
+  m->poll(now + 0.5);
+  EXPECT_EQ(m->phase(), AgentPhase::kStarting);
+  m->on_matching({true, true, 3, {true, true}, true});
+  m->poll(now + 0.6);
+  m->poll(now + 0.9);
+  EXPECT_EQ(m->phase(), AgentPhase::kReady);
 }
 
 TEST_F(AgentLockstepTest, AStepWaitsForTheNeighbourThenPublishesCommandAndNextError) {
@@ -300,7 +358,7 @@ TEST_F(AgentLockstepTest, JoiningARunningPlantStartsAtTheNewestStateAndWaitsForN
   AgentLockstep::Params p;
   p.uav_id = 2;
   m.emplace(s, p, out, now);
-  m->on_matching("");
+  m->on_matching(all_matched());
   m->on_plant_phase(PlantPhase::kRunning, now);
   m->poll(now);
   EXPECT_TRUE(out.logged("the plant is running: rejoining the swarm"));
@@ -367,14 +425,14 @@ TEST_F(AgentLockstepTest, JoiningAFlyingSwarmWithNoStateForRebuildAfterRebuilds)
   AgentLockstep::Params p;
   p.uav_id = 2;
   m.emplace(s, p, out, now);
-  m->on_matching("");
+  m->on_matching(all_matched());
   m->on_plant_phase(PlantPhase::kRunning, now);
   m->poll(now);
   EXPECT_EQ(m->poll(now + s.dds.rebuild_after + 0.1).outcome, Outcome::kRebuild);
   // And one matched that has not even had the plant's status (TRANSIENT_LOCAL: it comes with the match)
   out = Recorder();
   m.emplace(s, p, out, now);
-  m->on_matching("");
+  m->on_matching(all_matched());
   m->poll(now);
   now += 0.25;  // past the settling time
   m->poll(now);

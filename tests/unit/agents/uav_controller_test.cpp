@@ -15,6 +15,22 @@ UavController::Params hover_params() {
   return p;
 }
 
+TEST(UavController, DiagnosticsFlagsHaveOneBitPerLimit) {
+  UavController::Diagnostics d;
+  EXPECT_EQ(d.flags(), 0);
+  bool UavController::Diagnostics::*limits[] = {
+      &UavController::Diagnostics::virtual_saturated, &UavController::Diagnostics::zeta1_saturated,
+      &UavController::Diagnostics::zeta2_saturated,   &UavController::Diagnostics::guidance_floored,
+      &UavController::Diagnostics::tilt_limited,      &UavController::Diagnostics::motor_clipped};
+  for (int b = 0; b < 6; ++b) {
+    UavController::Diagnostics one;
+    one.*limits[b] = true;
+    EXPECT_EQ(one.flags(), 1 << b) << "limit " << b;
+    d.*limits[b] = true;
+  }
+  EXPECT_EQ(d.flags(), 63);
+}
+
 TEST(UavController, CommandsExactHoverOnTheReference) {
   // Given a UAV at rest on a still reference, When step 0 runs, Then every error is zero and each motor
   // carries m g / 4 (Eq 31 with u_p = g_bar_p, Eq 43 with u_a = 0, the inverse of Eq 2).
