@@ -1,5 +1,6 @@
 # Formation metrics and run summary (pure).
-add_library(hfc_monitor_core formation_metrics.cpp run_summary.cpp fault_report.cpp record_builder.cpp step_assembler.cpp)
+add_library(hfc_monitor_core formation_metrics.cpp run_summary.cpp fault_report.cpp record_builder.cpp step_assembler.cpp
+  swarm_status.cpp)
 target_link_libraries(hfc_monitor_core PUBLIC hfc_common nlohmann_json::nlohmann_json PRIVATE hfc_warnings)
 
 # A run's directory and files (timeseries.csv, summary.json, ...), written the same way by every runner.

@@ -1,8 +1,6 @@
 #include "monitor/monitor_node.hpp"
 
 #include <cstdio>
-#include <map>
-#include <tuple>
 #include <optional>
 #include <vector>
 
@@ -18,9 +16,9 @@
 #include "common/dds/topic_names.hpp"
 #include "idl/hfcPubSubTypes.h"
 #include "monitor/console_view.hpp"
-#include "monitor/fault_report.hpp"
 #include "monitor/run_recorder.hpp"
 #include "monitor/step_assembler.hpp"
+#include "monitor/swarm_status.hpp"
 
 namespace hfc::monitor {
 
@@ -69,13 +67,43 @@ TelemetryStep telemetry_step(const msg::PlantTelemetry& m, const msg::PlantTelem
   return t;
 }
 
+AgentStatusSample agent_status(const msg::AgentStatus& m) {
+  AgentStatusSample a;
+  a.uav_id = m.uav_id();
+  a.pid = m.pid();
+  a.start_step = m.start_step();
+  a.phase = dds::from_msg(m.phase());
+  for (const msg::EdgeHealth& h : m.edges())
+    a.edges.push_back({h.from_uav(), h.rate_hz(), h.age_s(), h.drops(), static_cast<EdgeState>(h.state()),
+                       {{h.injected_iid(), h.injected_burst(), h.injected_blackout()}, h.stale_steps()}});
+  const msg::StateLinkCounts& l = m.state_link();
+  a.state_link = {{l.injected_iid(), l.injected_burst(), l.injected_blackout()}, l.predicted_steps(), l.resyncs()};
+  return a;
+}
+
+PlantStatusSample plant_status(const msg::PlantStatus& m) {
+  PlantStatusSample p;
+  p.phase = dds::from_msg(m.phase());
+  p.step = m.step();
+  p.message = m.message().c_str();
+  for (const msg::CommandLinkCounts& c : m.commands())
+    p.commands[c.uav_id()] = {{c.injected_iid(), c.injected_burst(), c.injected_blackout()}, c.held(), c.failsafe()};
+  for (int r = 0; r < kCommandRejectReasons; ++r) p.rejected[r] = m.rejected()[static_cast<size_t>(r)];
+  return p;
+}
+
 }  // namespace
 
 /// The DDS side of the monitor: readers feed StepAssembler; complete steps go to the same RunRecorder as
 /// hfc_sim's, and to the console.
 struct MonitorNode::Impl {
   Impl(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> logger)
-      : s(scenario), opt(options), log(std::move(logger)), n(scenario.size()), records(static_cast<size_t>(n)) {
+      : s(scenario),
+        opt(options),
+        log(std::move(logger)),
+        n(scenario.size()),
+        status(*scenario.graph, scenario.faults.seed),
+        records(static_cast<size_t>(n)) {
     listener.data = [this](fdds::DataReader*) { waker.wake(); };
     open();
   }
@@ -123,16 +151,15 @@ struct MonitorNode::Impl {
     plant_statuses.clear();
     dds::take_all(plant_status_reader, plant_statuses);
     for (const msg::PlantStatus& m : plant_statuses) {
-      plant = m;
-      a.on_plant(dds::from_msg(m.phase()), m.step(), std::string(m.message().c_str()), now);
+      const PlantStatusSample p = plant_status(m);
+      status.on_plant(p);
+      a.on_plant(p.phase, p.step, p.message, now);
     }
     agent_statuses.clear();
     dds::take_all(agent_status_reader, agent_statuses);
     for (const msg::AgentStatus& m : agent_statuses) {
-      if (m.uav_id() < 1 || m.uav_id() > n) continue;
-      agents[m.uav_id()] = m;
-      generations[{m.uav_id(), m.pid(), m.start_step()}] = m;
-      a.on_agent(m.uav_id(), dds::from_msg(m.phase()));
+      const AgentStatusSample st = agent_status(m);
+      if (status.on_agent(st)) a.on_agent(st.uav_id, st.phase);
     }
   }
 
@@ -145,7 +172,7 @@ struct MonitorNode::Impl {
     v.mode = (s.dds.realtime ? std::string(rt) : std::string("lockstep")) + " " + s.dds.transport + ", domain " +
              std::to_string(s.dds.domain);
     static const char* phases[] = {"waiting", "running", "done", "failed"};
-    v.plant_phase = plant ? phases[static_cast<int>(plant->phase())] : "not seen";
+    v.plant_phase = status.plant() ? phases[static_cast<int>(status.plant()->phase)] : "not seen";
     v.t = t;
     v.duration = s.duration;
     v.step_rate = rate;
@@ -154,53 +181,17 @@ struct MonitorNode::Impl {
     v.held_commands = held;
     v.formation_error = norms.formation_error;
     v.w_tilde = norms.w_tilde;
-    const FaultReport faults = fault_report();
-    for (const auto& [r, c] : faults.rejected) v.rejected += c;
-    for (const auto& [e, c] : faults.edges) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
-    for (const auto& [id, c] : faults.command) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
-    for (const auto& [id, c] : faults.state) v.injected += c.dropped_iid + c.dropped_burst + c.dropped_blackout;
+    v.rejected = status.rejected();
+    v.injected = status.injected();
     for (int i = 0; i < n; ++i) {
       const UavRecord& r = records[static_cast<size_t>(i)];
       v.uavs.push_back({i + 1, position_error(r), r.delta_x_bar.norm(), (r.w_true - r.w_hat).norm(),
                         r.state.x(3) * kRadToDeg, r.state.x(4) * kRadToDeg, r.thrust, r.status});
     }
-    // Edges as their receivers see them; before an agent reports, its edges come from the graph.
-    for (int i = 0; i < n; ++i) {
-      auto it = agents.find(i + 1);
-      for (const InNeighbour& nb : s.graph->in_neighbours(i)) {
-        ConsoleSnapshot::Edge e{nb.index + 1, i + 1, 0.0, 0.0, 0, EdgeState::kUnknown};
-        if (it != agents.end())
-          for (const msg::EdgeHealth& h : it->second.edges())
-            if (h.from_uav() == nb.index + 1)
-              e = {h.from_uav(), i + 1, h.rate_hz(), h.age_s(), h.drops(), static_cast<EdgeState>(h.state())};
-        v.edges.push_back(e);
-      }
-    }
+    v.edges = status.edges();
     v.trend = trend;
     v.trend_period = kTrendPeriod;
     return v;
-  }
-
-  /// The `faults` key of summary.json, from the agents' and the plant's latest status (their final
-  /// ones at the end of a run), summed over each agent's generations: the same numbers hfc_sim counts.
-  FaultReport fault_report() const {
-    FaultReport rep = FaultReport::for_graph(s.faults.seed, *s.graph);
-    for (const auto& [key, st] : generations) {
-      std::vector<std::pair<int, FaultReport::Edge>> in_edges;
-      for (const msg::EdgeHealth& h : st.edges())
-        in_edges.push_back({h.from_uav(), {{h.injected_iid(), h.injected_burst(), h.injected_blackout()}, h.stale_steps()}});
-      const msg::StateLinkCounts& l = st.state_link();
-      rep.add_agent(std::get<0>(key), in_edges,
-                    {{l.injected_iid(), l.injected_burst(), l.injected_blackout()}, l.predicted_steps(), l.resyncs()});
-    }
-    if (plant) {
-      for (const msg::CommandLinkCounts& c : plant->commands())
-        rep.command[c.uav_id()] = {{c.injected_iid(), c.injected_burst(), c.injected_blackout()}, c.held(), c.failsafe()};
-      std::uint64_t rejected[kCommandRejectReasons] = {};
-      for (int r = 0; r < kCommandRejectReasons; ++r) rejected[r] = plant->rejected()[static_cast<size_t>(r)];
-      rep.set_rejected(rejected);
-    }
-    return rep;
   }
 
   nlohmann::ordered_json ranges_json(const std::vector<std::pair<std::int64_t, std::int64_t>>& ranges) const {
@@ -308,7 +299,7 @@ struct MonitorNode::Impl {
                                       {"gaps", ranges_json(assembler.gaps())},
                                       {"steps_without_diagnostics", assembler.partial_steps()},
                                       {"without_diagnostics", ranges_json(assembler.partial_ranges())}};
-    recorder.finish(end, {{"dds", dds_key}, {"faults", fault_report().to_json()}});
+    recorder.finish(end, {{"dds", dds_key}, {"faults", status.fault_report().to_json()}});
     app::Heartbeat::instance().phase(code == kExitOk ? app::Heartbeat::Phase::kDone : app::Heartbeat::Phase::kFailed);
     const std::uint64_t recorded = assembler.recorded();
     const std::int64_t missing = recorder.summary().result().missing_steps;
@@ -344,11 +335,7 @@ struct MonitorNode::Impl {
   std::vector<msg::AgentDiagnosticsBatch> diagnostics;
   std::vector<msg::PlantStatus> plant_statuses;
   std::vector<msg::AgentStatus> agent_statuses;
-  std::optional<msg::PlantStatus> plant;
-  std::map<int, msg::AgentStatus> agents;  // the latest status by UAV id
-  /// The latest status of each generation of each UAV's agent, by (UAV id, pid, start step): a restarted
-  /// process, or a rebuilt participant, counts its faults from zero.
-  std::map<std::tuple<int, std::int64_t, std::int64_t>, msg::AgentStatus> generations;
+  SwarmStatus status;
   std::vector<double> trend;               // formation error every kTrendPeriod of flight
   std::uint64_t held = 0, misses = 0;
   double step_rate = 0.0;
