@@ -117,6 +117,16 @@ void AgentLockstep::on_edge_liveliness(size_t j, bool alive) {
 
 void AgentLockstep::on_edge_deadline(size_t j, bool missed) { edges_[j].deadline_missed = missed; }
 
+void AgentLockstep::on_drain(const AgentDrain& d, Seconds now) {
+  for (const StateSample& m : d.states) on_state(m, now);
+  for (PlantPhase p : d.plant) on_plant_phase(p, now);
+  for (const AgentDrain::EdgeEvent& e : d.edge_events) {
+    if (e.alive) on_edge_liveliness(e.edge, *e.alive);
+    if (e.deadline_missed) on_edge_deadline(e.edge, true);
+  }
+  for (const auto& [j, m] : d.errors) on_error(j, m, now);
+}
+
 void AgentLockstep::on_matching(const AgentMatching& m) { missing_ = unmatched(m); }
 
 std::string AgentLockstep::unmatched(const AgentMatching& m) const {

@@ -60,6 +60,21 @@ struct ErrorSample {
   std::optional<VirtualError> previous;  ///< the error of step - 1 (fills a gap left by a lost sample)
 };
 
+/// What the adapter took from its readers in one drain (and the edge events filed since the last one).
+/// AgentLockstep::on_drain applies it in the protocol's order, not the order the readers were taken in.
+struct AgentDrain {
+  struct EdgeEvent {
+    size_t edge = 0;
+    std::optional<bool> alive;     ///< the writer's liveliness changed to this
+    bool deadline_missed = false;  ///< no sample within the profile's deadline
+  };
+  std::vector<StateSample> states;
+  std::vector<PlantPhase> plant;
+  std::vector<EdgeEvent> edge_events;
+  std::vector<std::pair<size_t, ErrorSample>> errors;  ///< (in-edge, sample)
+  bool empty() const { return states.empty() && plant.empty() && edge_events.empty() && errors.empty(); }
+};
+
 /// What the adapter's discovery says (DDS matching), for the start-up check.  Matched readers count
 /// whoever they are: a topic tool reading this UAV's errors counts as an out-neighbour (one that missed
 /// the error of step 0 gets it again from the repair).
@@ -131,6 +146,9 @@ class AgentLockstep {
   /// profile's deadline.
   void on_edge_liveliness(size_t edge, bool alive);
   void on_edge_deadline(size_t edge, bool missed);
+  /// One drain, in this order: the states, the plant's phases, the edge events, then the errors (an error
+  /// in hand is newer news than a deadline missed before it, so the edge ends ALIVE, not STALE).
+  void on_drain(const AgentDrain& d, Seconds now);
   /// The adapter's view of discovery.
   void on_matching(const AgentMatching& m);
   /// What `m` still lacks before READY, as the log names it ("" when nothing): the plant's state writer

@@ -74,7 +74,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     // calls the listener with the reader's mutex held: the reader is taken before `mutex`, and nothing
     // holding `mutex` takes from a reader.
     listener.data = [this](fdds::DataReader* r) {
-      Inbox in;
+      AgentDrain in;
       take(r, in);
       std::lock_guard<std::mutex> lock(mutex);
       feed(in, dds::monotonic_now());
@@ -230,58 +230,50 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     return m;
   }
 
-  /// Samples taken from readers (without `mutex`), to be fed to the machine (with it).
-  struct Inbox {
-    std::vector<msg::UavState> states;
-    std::vector<msg::PlantStatus> plant;
-    std::vector<std::pair<size_t, msg::VirtualError>> errors;
-  };
-
-  void take(fdds::DataReader* r, Inbox& in) {
+  /// Takes every available sample of one reader into `in` (without `mutex`), decoded.
+  void take(fdds::DataReader* r, AgentDrain& in) {
     fdds::SampleInfo info;
     if (r == state_reader) {
-      for (msg::UavState m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) in.states.push_back(m);
+      for (msg::UavState m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+        if (!info.valid_data) continue;
+        StateSample st;
+        st.uav_id = m.uav_id();
+        st.step = m.step();
+        st.t = m.t();
+        st.state.x = dds::get<6>(m.x());
+        st.state.v = dds::get<6>(m.v());
+        st.final_step = m.final_step();
+        st.command_applied = m.command_applied();
+        st.agent_lost = m.agent_lost();
+        in.states.push_back(st);
+      }
     } else if (r == plant_status_reader) {
       for (msg::PlantStatus m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) in.plant.push_back(m);
+        if (info.valid_data) in.plant.push_back(dds::from_msg(m.phase()));
     } else if (const int j = edge_of(r); j >= 0) {
-      for (msg::VirtualError m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) in.errors.emplace_back(static_cast<size_t>(j), m);
+      for (msg::VirtualError m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
+        if (!info.valid_data) continue;
+        ErrorSample e;
+        e.uav_id = m.uav_id();
+        e.step = m.step();
+        e.error = {dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
+        if (m.has_previous())
+          e.previous = VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
+        in.errors.emplace_back(static_cast<size_t>(j), e);
+      }
     }
   }
 
-  /// Under `mutex`.
-  void feed(const Inbox& in, Seconds now) {
-    for (const msg::UavState& m : in.states) {
-      StateSample st;
-      st.uav_id = m.uav_id();
-      st.step = m.step();
-      st.t = m.t();
-      st.state.x = dds::get<6>(m.x());
-      st.state.v = dds::get<6>(m.v());
-      st.final_step = m.final_step();
-      st.command_applied = m.command_applied();
-      st.agent_lost = m.agent_lost();
-      machine->on_state(st, now);
-    }
-    for (const msg::PlantStatus& m : in.plant) machine->on_plant_phase(dds::from_msg(m.phase()), now);
-    // Liveliness and deadline events before the errors taken in the same drain: a sample in hand is newer
-    // news than a deadline missed before it, so the edge ends ALIVE, not STALE.
+  /// Under `mutex`: the drain, with the edge events the listener filed since the last one.
+  void feed(AgentDrain& in, Seconds now) {
     for (size_t j = 0; j < edge_flags.size(); ++j) {
       EdgeFlags& f = edge_flags[j];
-      if (f.liveliness_changed.exchange(false, std::memory_order_acq_rel))
-        machine->on_edge_liveliness(j, f.alive.load(std::memory_order_acquire));
-      if (f.deadline_missed.exchange(false, std::memory_order_acq_rel)) machine->on_edge_deadline(j, true);
+      AgentDrain::EdgeEvent e{j, std::nullopt, false};
+      if (f.liveliness_changed.exchange(false, std::memory_order_acq_rel)) e.alive = f.alive.load(std::memory_order_acquire);
+      e.deadline_missed = f.deadline_missed.exchange(false, std::memory_order_acq_rel);
+      if (e.alive || e.deadline_missed) in.edge_events.push_back(e);
     }
-    for (const auto& [j, m] : in.errors) {
-      ErrorSample e;
-      e.uav_id = m.uav_id();
-      e.step = m.step();
-      e.error = {dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
-      if (m.has_previous()) e.previous = VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
-      machine->on_error(j, e, now);
-    }
+    machine->on_drain(in, now);
   }
 
   /// Polls the machine and files its result (under `mutex`); wakes the main thread when it must act
@@ -297,7 +289,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   int run(const std::atomic<bool>& stop) {
     for (;;) {
       // The safety net for a notification DDS never delivered, and the timers.
-      Inbox in;
+      AgentDrain in;
       for (fdds::DataReader* r : all_readers()) take(r, in);
       // Discovery is asked before `mutex` is taken: the status calls take the readers' mutexes, which a
       // listener holds while it waits for `mutex`.

@@ -112,6 +112,11 @@ void PlantLockstep::on_command(int topic_uav, int uav_id, std::int64_t step, con
   commands_[ui][step] = forces;
 }
 
+void PlantLockstep::on_drain(const PlantDrain& d, Seconds now) {
+  for (const PlantDrain::Status& st : d.statuses) on_agent_status(st.uav_id, st.who, st.phase, st.pid, now);
+  for (const PlantDrain::Command& c : d.commands) on_command(c.topic_uav, c.uav_id, c.step, c.forces, c.who, now);
+}
+
 // ---- helpers -------------------------------------------------------------------------------------
 
 int PlantLockstep::awaited() const {

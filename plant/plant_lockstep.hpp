@@ -80,6 +80,26 @@ struct PlantReport {
   std::uint64_t rejected[kCommandRejectReasons] = {};
 };
 
+/// What the adapter took from its readers in one drain, decoded.  PlantLockstep::on_drain applies it in
+/// the protocol's order, not the order the readers were taken in.
+struct PlantDrain {
+  struct Status {
+    int uav_id = 0;
+    ParticipantId who{};
+    AgentPhase phase = AgentPhase::kStarting;
+    std::int64_t pid = 0;
+  };
+  struct Command {
+    int topic_uav = 0;  ///< the command topic's UAV (1-based)
+    int uav_id = 0;     ///< what the sample says
+    std::int64_t step = 0;
+    Vec4 forces = Vec4::Zero();
+    ParticipantId who{};
+  };
+  std::vector<Status> statuses;
+  std::vector<Command> commands;
+};
+
 /// What the adapter's discovery says (DDS matching) for the start-up check.
 struct PlantMatching {
   std::vector<bool> state_reader;  ///< per UAV: its state topic has a reader
@@ -121,6 +141,10 @@ class PlantLockstep {
   void on_command(int topic_uav, int uav_id, std::int64_t step, const Vec4& forces, const ParticipantId& who,
                   Seconds now);
   void on_matching(const PlantMatching& m) { matching_ = m; }
+  /// One drain: the agents' statuses first, then the commands (a restarted agent's status and first
+  /// command often come in the same drain, and the command is its owner's only once the status has
+  /// claimed the UAV; else it would count as an impostor).
+  void on_drain(const PlantDrain& d, Seconds now);
 
   Result poll(Seconds now);
 

@@ -71,10 +71,10 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     // (which keeps the timers and writes the telemetry).  Fast DDS calls the listener with the reader's
     // mutex held: the reader is taken before `mutex`, and nothing holding `mutex` takes from a reader.
     listener.data = [this](fdds::DataReader* r) {
-      std::vector<Taken> in;
+      PlantDrain in;
       take(r, in);
       std::lock_guard<std::mutex> lock(mutex);
-      feed(in, dds::monotonic_now());
+      machine->on_drain(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
     };
     dds::listen(all_readers(), &listener);
@@ -93,37 +93,17 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   int command_index(const fdds::DataReader* r) const { return dds::index_of(command_readers, r); }
 
-  struct Taken {
-    int topic_uav;  ///< the command topic's UAV (1-based), 0 for an agent status
-    msg::MotorCommand command;
-    msg::AgentStatus status;
-    ParticipantId who;
-  };
-
-  /// Takes every available sample of one reader (without `mutex`).
-  void take(fdds::DataReader* r, std::vector<Taken>& out) {
+  /// Takes every available sample of one reader into `in` (without `mutex`), decoded.
+  void take(fdds::DataReader* r, PlantDrain& in) {
     fdds::SampleInfo info;
     const int i = command_index(r);
     if (i >= 0) {
       for (msg::MotorCommand m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) out.push_back({i + 1, m, {}, id_of(info)});
+        if (info.valid_data) in.commands.push_back({i + 1, m.uav_id(), m.step(), dds::get<4>(m.motor_forces()), id_of(info)});
     } else if (r == agent_status_reader) {
       for (msg::AgentStatus m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) out.push_back({0, {}, m, id_of(info)});
+        if (info.valid_data) in.statuses.push_back({m.uav_id(), id_of(info), dds::from_msg(m.phase()), m.pid()});
     }
-  }
-
-  /// Under `mutex`.
-  /// Statuses first: a restarted agent's status and first command often arrive in the same drain, and
-  /// the command is its owner's only once the status has claimed the UAV (else it counts as an impostor).
-  void feed(const std::vector<Taken>& in, Seconds now) {
-    for (const Taken& t : in)
-      if (t.topic_uav == 0)
-        machine->on_agent_status(t.status.uav_id(), t.who, dds::from_msg(t.status.phase()), t.status.pid(), now);
-    for (const Taken& t : in)
-      if (t.topic_uav != 0)
-        machine->on_command(t.topic_uav, t.command.uav_id(), t.command.step(), dds::get<4>(t.command.motor_forces()),
-                            t.who, now);
   }
 
   /// Polls the machine and files its result (under `mutex`); wakes the main thread when it must act.
@@ -232,7 +212,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   int run(const std::atomic<bool>& stop) {
     for (;;) {
-      std::vector<Taken> in;
+      PlantDrain in;
       for (fdds::DataReader* r : all_readers()) take(r, in);
       // Discovery is asked before `mutex` is taken: the status calls take the readers' mutexes, which a
       // listener holds while it waits for `mutex`.
@@ -249,7 +229,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
       {
         std::lock_guard<std::mutex> lock(mutex);
         const Seconds now = dds::monotonic_now();
-        feed(in, now);
+        machine->on_drain(in, now);
         if (matching && machine->phase() == PlantPhase::kWaiting) machine->on_matching(*matching);
         step_machine(now);
         r = result;

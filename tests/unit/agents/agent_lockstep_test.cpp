@@ -490,6 +490,39 @@ TEST_F(AgentLockstepTest, AControllerThatDivergesEndsTheAgentWith3AndSaysSo) {
   EXPECT_EQ(out.commands.size(), 1u);  // step 0's only
 }
 
+TEST_F(AgentLockstepTest, ADrainFilesEdgeEventsBeforeErrorsSoAFreshSampleLeavesTheEdgeAlive) {
+  ready();
+  // Fed in the order the node happened to take them, the deadline missed before the sample would win.
+  m->on_error(0, error_of_1(0), now);
+  m->on_edge_deadline(0, true);
+  EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kStale);
+  // A drain puts the edge's events first: the error in hand is the newer news.
+  AgentDrain d;
+  d.errors.emplace_back(0, error_of_1(1));
+  d.edge_events.push_back({0, std::nullopt, true});
+  m->on_drain(d, now);
+  EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kAlive);
+  EXPECT_EQ(m->report(now).edges[0].received, 2u);
+  // A writer whose liveliness is lost in the same drain is LOST, whatever came with it.
+  AgentDrain lost;
+  lost.errors.emplace_back(0, error_of_1(2));
+  lost.edge_events.push_back({0, false, false});
+  m->on_drain(lost, now);
+  EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kLost);
+}
+
+TEST_F(AgentLockstepTest, ADrainFilesStatesAndThePlantPhaseBeforeErrors) {
+  ready();
+  AgentDrain d;
+  d.errors.emplace_back(0, error_of_1(0));
+  d.states.push_back(state(0));
+  d.plant.push_back(PlantPhase::kRunning);
+  m->on_drain(d, now);
+  m->poll(now);
+  ASSERT_EQ(out.commands.size(), 1u);  // the whole step came in one drain
+  EXPECT_EQ(out.commands[0].k, 0);
+}
+
 TEST_F(AgentLockstepTest, StatusTwiceASecondWithEdgeHealth) {
   ready();
   fly(0);

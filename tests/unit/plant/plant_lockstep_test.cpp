@@ -214,6 +214,31 @@ TEST_F(PlantLockstepTest, ASecondClaimantTakesOverOnlyOnceTheFirstIsSilent) {
   EXPECT_EQ(rejected(CommandReject::kImpostor), 1u);
 }
 
+TEST_F(PlantLockstepTest, ADrainFilesStatusesBeforeCommandsSoARestartedAgentsFirstCommandIsItsOwn) {
+  running();
+  all_commands(0);
+  m->poll(now);
+  for (int i = 1; i <= 5; ++i) command(i, 1);
+  // UAV 6's agent was restarted (a new participant, its old one done): its status and its first command
+  // come in one drain, the command taken first.
+  m->on_agent_status(6, who(6), AgentPhase::kDone, 1006, now);
+  PlantDrain d;
+  d.commands.push_back({6, 6, 1, Vec4::Constant(5.0), who(16)});
+  d.statuses.push_back({6, who(16), AgentPhase::kRunning, 2006});
+  m->on_drain(d, now);
+  EXPECT_EQ(rejected(CommandReject::kImpostor), 0u);
+  EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);
+  EXPECT_EQ(m->steps(), 2);  // step 1 complete: the command counted
+  // Fed in the order taken, the same command would have been an impostor's.
+  all_commands(2);
+  m->poll(now);
+  m->on_agent_status(6, who(16), AgentPhase::kDone, 2006, now);
+  for (int i = 1; i <= 5; ++i) command(i, 3);
+  m->on_command(6, 6, 3, Vec4::Constant(5.0), who(26), now);
+  m->on_agent_status(6, who(26), AgentPhase::kRunning, 3006, now);
+  EXPECT_EQ(rejected(CommandReject::kImpostor), 1u);
+}
+
 TEST_F(PlantLockstepTest, AnAgentThatSaysItIsDoneMayBeReplacedAtOnce) {
   running();
   m->on_agent_status(5, who(5), AgentPhase::kFailed, 5, now);
