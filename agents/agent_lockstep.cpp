@@ -162,6 +162,7 @@ AgentLockstep::Result AgentLockstep::rebuild(Seconds now) {
 void AgentLockstep::send_status(AgentPhase phase, Seconds now) {
   phase_ = phase;
   last_status_ = now;
+  if (is_final(phase)) out_.end_of_records();
   out_.status(report(now));
 }
 

@@ -124,6 +124,10 @@ class AgentLockstep {
     /// The command (and, with a monitor, the diagnostics) of step k.  `repeat`: the same again.
     virtual void command(std::int64_t k, const UavController::Output& out, bool repeat) = 0;
     virtual void error(const ErrorSample& e, bool repeat) = 0;
+    /// No command follows: send the diagnostics gathered so far.  Called just before a final status (the
+    /// monitor ends a UAV's records on it; samples of two writers are not ordered, but sent first they
+    /// are on their way first).
+    virtual void end_of_records() = 0;
     virtual void status(const AgentReport& report) = 0;
     virtual void log(LogLevel level, const std::string& message) = 0;
   };

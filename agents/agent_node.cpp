@@ -11,6 +11,7 @@
 
 #include "agents/agent_lockstep.hpp"
 #include "common/exit_code.hpp"
+#include "common/poll_latch.hpp"
 #include "app/heartbeat.hpp"
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/node_loop.hpp"
@@ -153,14 +154,14 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     dds::write(error_writer, error_sample, *logger_);
   }
 
+  void end_of_records() override {
+    if (!diag_writer || diag_batch.empty()) return;
+    dds::write(diag_writer, diag, *logger_);
+    diag.steps().clear();
+    diag_batch.flushed();
+  }
+
   void status(const AgentReport& r) override {
-    // The last diagnostics go before the final status (the monitor waits for them by time: samples of
-    // two writers are not ordered, but this way they are sent first).
-    if (is_final(r.phase) && diag_writer && !diag_batch.empty()) {
-      dds::write(diag_writer, diag, *logger_);
-      diag.steps().clear();
-      diag_batch.flushed();
-    }
     msg::AgentStatus st;
     for (const AgentReport::Edge& e : r.edges) {
       msg::EdgeHealth h;
@@ -279,12 +280,9 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   /// Polls the machine and files its result (under `mutex`); wakes the main thread when it must act
   /// (the run ended, diagnostics are due) or its next deadline moved earlier.
   void step_machine(Seconds now) {
-    if (ended) return;
-    result = machine->poll(now);
-    if (result.outcome != AgentLockstep::Outcome::kContinue) ended = true;
-    const bool due = diag_writer && diag_batch.due(now);
-    if (ended || due || result.wake_at < main_wake_at) waker.wake();
+    if (!latch.ended() && latch.file(machine->poll(now), diag_writer && diag_batch.due(now))) waker.wake();
   }
+
 
   int run(const std::atomic<bool>& stop) {
     for (;;) {
@@ -296,15 +294,16 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       std::optional<AgentMatching> matched;
       if (starting.load(std::memory_order_acquire)) matched = matching();
       AgentLockstep::Result r;
+      Seconds wake_at = 0.0;
       {
         std::lock_guard<std::mutex> lock(mutex);
         const Seconds now = dds::monotonic_now();
         feed(in, now);
         if (matched && machine->phase() == AgentPhase::kStarting) machine->on_matching(*matched);
         step_machine(now);
-        r = result;
+        r = latch.result();
         starting.store(machine->phase() == AgentPhase::kStarting, std::memory_order_release);
-        main_wake_at = std::min({r.wake_at, now + kMaxWait, diag_batch.deadline()});
+        wake_at = latch.plan(now, kMaxWait, diag_batch.deadline());
         if (machine->phase() == AgentPhase::kReady || machine->phase() == AgentPhase::kRunning) {
           if (!ready_logged) {
             ready_logged = true;
@@ -321,7 +320,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       if (r.outcome == AgentLockstep::Outcome::kRebuild) return AgentNode::kRebuild;
       if (r.outcome == AgentLockstep::Outcome::kExit) return finish(r.exit_code);
       if (stop) return kExitInterrupted;
-      waker.wait_until(main_wake_at);
+      waker.wait_until(wake_at);
     }
   }
 
@@ -357,10 +356,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   dds::Waker waker;
   dds::ForwardingListener listener;
   std::mutex mutex;  // guards the machine, its result and the diagnostics batch (listener and main thread)
-  AgentLockstep::Result result;
-  bool ended = false;
+  PollLatch<AgentLockstep::Result> latch;  // under mutex
   std::atomic<bool> starting{true};  // the machine still waits for discovery
-  Seconds main_wake_at = 0.0;  // when the main thread wakes next (under mutex)
   struct EdgeFlags {  // written by the listener
     std::atomic<bool> alive{true}, liveliness_changed{false}, deadline_missed{false};
   };

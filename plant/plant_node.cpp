@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/exit_code.hpp"
+#include "common/poll_latch.hpp"
 #include "app/heartbeat.hpp"
 #include "common/dds/eigen_array.hpp"
 #include "common/dds/node_loop.hpp"
@@ -108,12 +109,9 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   /// Polls the machine and files its result (under `mutex`); wakes the main thread when it must act.
   void step_machine(Seconds now) {
-    if (ended) return;
-    result = machine->poll(now);
-    if (result.outcome != PlantLockstep::Outcome::kContinue) ended = true;
-    const bool due = telemetry_writer && telemetry_batch.due(now);
-    if (ended || due || result.wake_at < main_wake_at) waker.wake();
+    if (!latch.ended() && latch.file(machine->poll(now), telemetry_writer && telemetry_batch.due(now))) waker.wake();
   }
+
 
   // ---- PlantLockstep::Outputs ----
   void state(const StateOut& st, bool) override {
@@ -225,6 +223,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         matching = m;
       }
       PlantLockstep::Result r;
+      Seconds wake_at = 0.0;
       PlantPhase phase;
       {
         std::lock_guard<std::mutex> lock(mutex);
@@ -232,10 +231,10 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         machine->on_drain(in, now);
         if (matching && machine->phase() == PlantPhase::kWaiting) machine->on_matching(*matching);
         step_machine(now);
-        r = result;
+        r = latch.result();
         phase = machine->phase();
         waiting.store(machine->phase() == PlantPhase::kWaiting, std::memory_order_release);
-        main_wake_at = std::min({r.wake_at, now + kMaxWait, telemetry_batch.deadline()});
+        wake_at = latch.plan(now, kMaxWait, telemetry_batch.deadline());
         if (machine->phase() == PlantPhase::kRunning && !running_logged) {
           running_logged = true;
           app::Heartbeat::instance().phase(app::Heartbeat::Phase::kRunning);
@@ -247,7 +246,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
       flush_telemetry(r.outcome != PlantLockstep::Outcome::kContinue || phase != PlantPhase::kRunning);
       if (r.outcome == PlantLockstep::Outcome::kExit) return finish(r.exit_code);
       if (stop) return phase == PlantPhase::kDone ? finish(kExitOk) : kExitInterrupted;
-      waker.wait_until(main_wake_at);
+      waker.wait_until(wake_at);
     }
   }
 
@@ -290,10 +289,8 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   dds::Waker waker;
   dds::ForwardingListener listener;
   std::mutex mutex;  // guards the machine, its result and the telemetry batch (listener and main thread)
-  PlantLockstep::Result result;
-  bool ended = false;
+  PollLatch<PlantLockstep::Result> latch;  // under mutex
   std::atomic<bool> waiting{true};  // the machine still waits for the agents
-  Seconds main_wake_at = 0.0;
   bool running_logged = false;
   std::uint64_t flushes = 0;
 

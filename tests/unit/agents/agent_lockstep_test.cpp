@@ -31,6 +31,8 @@ struct Recorder : AgentLockstep::Outputs {
   std::vector<std::pair<ErrorSample, bool>> errors;
   std::vector<AgentReport> statuses;
   std::vector<std::string> logs;
+  std::vector<size_t> records_ended;  ///< statuses.size() at each end_of_records()
+  void end_of_records() override { records_ended.push_back(statuses.size()); }
   void command(std::int64_t k, const UavController::Output& out, bool repeat) override {
     commands.push_back({k, out.motor_forces, repeat});
   }
@@ -450,6 +452,8 @@ TEST_F(AgentLockstepTest, TheFinalStateEndsTheRunWith0) {
   EXPECT_EQ(r.outcome, Outcome::kExit);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_EQ(out.statuses.back().phase, AgentPhase::kDone);
+  // The diagnostics are sent once, just before the DONE status, not before the others.
+  EXPECT_EQ(out.records_ended, std::vector<size_t>{out.statuses.size() - 1});
 }
 
 TEST_F(AgentLockstepTest, ThePlantDoneWithoutAFinalStateEndsAfterTwoSeconds) {
@@ -486,6 +490,7 @@ TEST_F(AgentLockstepTest, AControllerThatDivergesEndsTheAgentWith3AndSaysSo) {
   EXPECT_EQ(r.outcome, Outcome::kExit);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_EQ(out.statuses.back().phase, AgentPhase::kDiverged);
+  EXPECT_EQ(out.records_ended, std::vector<size_t>{out.statuses.size() - 1});
   EXPECT_TRUE(out.logged("diverged: UAV 2: no valid command at step 1 (t = 0.001000 s): non-finite command"));
   EXPECT_EQ(out.commands.size(), 1u);  // step 0's only
 }
