@@ -228,14 +228,7 @@ struct MonitorNode::Impl {
       StepAssembler::Result r = assembler.poll(now);
       if (r.stopped_for) log->warn("this monitor was stopped or busy for {:.1f} s", *r.stopped_for);
       if (r.rebuild) {
-        // Stopped past the participant lease, or a plant that was: the writers dropped this participant,
-        // and Fast DDS 2.9 can rediscover it but never match its readers again.  A new one is matched afresh.
-        if (r.stopped_for && *r.stopped_for >= participant->lease())
-          log->warn("this monitor was stopped past the participant lease ({:.0f} s): rebuilding its participant",
-                    participant->lease());
-        else
-          log->warn("no step for {:.1f} s while the run goes on: rebuilding this monitor's participant",
-                    s.dds.rebuild_after);
+        log->warn("{}", r.rebuild_reason);
         close();
         open();
         assembler.rebuilt(dds::monotonic_now());

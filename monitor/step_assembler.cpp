@@ -1,6 +1,7 @@
 #include "monitor/step_assembler.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "common/exit_code.hpp"
 
@@ -12,6 +13,12 @@ constexpr Seconds kEndGrace = 2.0;    ///< the plant's last status may overtake 
 constexpr Seconds kTailGrace = 2.0;   ///< after the plant's end: the last steps are recorded with what came
 constexpr Seconds kFinalWait = 3.0;   ///< for the final status of the plant and every agent
 constexpr Seconds kPoll = 0.005;      ///< polled this often at the least
+
+std::string seconds(Seconds s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f s", s);
+  return b;
+}
 
 }  // namespace
 
@@ -108,6 +115,10 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
       stage_ == Stage::kRecording && !plant_ended()) {
     rebuilt_at_ = now;
     r.rebuild = true;
+    // The writers dropped this participant, and Fast DDS 2.9 can rediscover it but never match its
+    // readers again: a new one is matched afresh.
+    r.rebuild_reason = "this monitor was stopped past the participant lease (" + seconds(p_.rebuild_after_stop) +
+                       "): rebuilding its participant";
   }
 
   if (stage_ == Stage::kRecording) {
@@ -166,6 +177,8 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
       if (first_at_ && !plant_ended() && idle > p_.rebuild_after && now - rebuilt_at_ > p_.rebuild_after) {
         rebuilt_at_ = now;
         r.rebuild = true;
+        r.rebuild_reason = "no step for " + seconds(p_.rebuild_after) +
+                           " while the run goes on: rebuilding this monitor's participant";
       }
       const bool plant_waiting = plant_phase_ == PlantPhase::kWaiting;
       const Seconds limit = first_at_ ? 3.0 * p_.step_timeout : (plant_waiting ? 4.0 : 2.0) * p_.ready_timeout;

@@ -73,6 +73,7 @@ class StepAssembler {
     std::uint64_t partial = 0;                                ///< new partial steps
     std::optional<Seconds> stopped_for;                       ///< this process did not run for so long
     bool rebuild = false;  ///< rebuild the DDS participant (and its readers): no step for rebuild_after
+    std::string rebuild_reason;  ///< with rebuild: why, as the log says it
     Outcome outcome = Outcome::kContinue;
     int exit_code = 0;
     std::string failure;

@@ -155,6 +155,7 @@ TEST_F(StepAssemblerTest, CutOffFromThePlantForRebuildAfterItAsksForANewParticip
     rebuilds += r.rebuild ? 1 : 0;
     if (r.rebuild) {
       EXPECT_GT(t, now + 8.0);
+      EXPECT_EQ(r.rebuild_reason, "no step for 8.0 s while the run goes on: rebuilding this monitor's participant");
     }
   }
   EXPECT_EQ(rebuilds, 1);
@@ -183,6 +184,7 @@ TEST_F(StepAssemblerTest, StoppedForTheLeaseOrLongerItAsksForANewParticipantAtOn
   ASSERT_TRUE(r.stopped_for);
   EXPECT_NEAR(*r.stopped_for, 8.0, 1e-9);
   EXPECT_TRUE(r.rebuild);
+  EXPECT_EQ(r.rebuild_reason, "this monitor was stopped past the participant lease (4.0 s): rebuilding its participant");
   EXPECT_FALSE(b.poll(now + 11.01).rebuild);
   EXPECT_EQ(r.outcome, Outcome::kContinue);
   // The plant done: nothing more to receive, so no rebuild for a stop then.
