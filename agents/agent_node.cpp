@@ -283,7 +283,6 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     if (!latch.ended() && latch.file(machine->poll(now), diag_writer && diag_batch.due(now))) waker.wake();
   }
 
-
   int run(const std::atomic<bool>& stop) {
     for (;;) {
       // The safety net for a notification DDS never delivered, and the timers.
