@@ -91,7 +91,6 @@ void AgentLockstep::on_error(size_t j, const ErrorSample& m, Seconds now) {
     e.newest = m.step;
     ++e.obtained;
   }
-  e.deadline_missed = false;
   if (e.lost) {
     e.lost = false;
     log(LogLevel::kInfo, "UAV " + std::to_string(id) + " is back (virtual error of step " + std::to_string(m.step) + ")");
@@ -110,24 +109,24 @@ void AgentLockstep::on_plant_phase(PlantPhase p, Seconds) {
   plant_seen_ = true;
 }
 
-void AgentLockstep::on_edge_liveliness(size_t j, bool alive) {
-  edges_[j].alive = alive;
-  edges_[j].ever_alive = true;
+void AgentLockstep::on_edge_writer(size_t j, bool matched) {
+  edges_[j].alive = matched;
+  if (matched) edges_[j].ever_alive = true;
 }
-
-void AgentLockstep::on_edge_deadline(size_t j, bool missed) { edges_[j].deadline_missed = missed; }
 
 void AgentLockstep::on_drain(const AgentDrain& d, Seconds now) {
   for (const StateSample& m : d.states) on_state(m, now);
   for (PlantPhase p : d.plant) on_plant_phase(p, now);
-  for (const AgentDrain::EdgeEvent& e : d.edge_events) {
-    if (e.alive) on_edge_liveliness(e.edge, *e.alive);
-    if (e.deadline_missed) on_edge_deadline(e.edge, true);
-  }
+  for (const AgentDrain::EdgeEvent& e : d.edge_events) on_edge_writer(e.edge, e.matched);
   for (const auto& [j, m] : d.errors) on_error(j, m, now);
 }
 
-void AgentLockstep::on_matching(const AgentMatching& m) { missing_ = unmatched(m); }
+void AgentLockstep::on_matching(const AgentMatching& m) {
+  missing_ = unmatched(m);
+  // A writer matched before the adapter listened for matches is matched all the same.
+  for (size_t j = 0; j < m.in_edges.size() && j < edges_.size(); ++j)
+    if (m.in_edges[j] && !edges_[j].ever_alive) on_edge_writer(j, true);
+}
 
 std::string AgentLockstep::unmatched(const AgentMatching& m) const {
   std::string os;
@@ -200,7 +199,7 @@ EdgeHealthState AgentLockstep::edge_state(size_t j, Seconds now) const {
   const Edge& e = edges_[j];
   const Seconds age = e.received ? now - e.last_rx : 1e9;
   if ((e.ever_alive && !e.alive) || age >= s_.dds.edge_lost_after) return EdgeHealthState::kLost;
-  if (e.deadline_missed || age >= s_.dds.edge_stale_after) return EdgeHealthState::kStale;
+  if (age >= s_.dds.edge_stale_after) return EdgeHealthState::kStale;
   return EdgeHealthState::kAlive;
 }
 

@@ -65,8 +65,7 @@ struct ErrorSample {
 struct AgentDrain {
   struct EdgeEvent {
     size_t edge = 0;
-    std::optional<bool> alive;     ///< the writer's liveliness changed to this
-    bool deadline_missed = false;  ///< no sample within the profile's deadline
+    bool matched = false;  ///< the in-neighbour's error writer is matched now (or no longer)
   };
   std::vector<StateSample> states;
   std::vector<PlantPhase> plant;
@@ -146,12 +145,13 @@ class AgentLockstep {
   void on_state(const StateSample& m, Seconds now);
   void on_error(size_t edge, const ErrorSample& m, Seconds now);
   void on_plant_phase(PlantPhase p, Seconds now);
-  /// DDS liveliness of in-edge j's writer (alive: its writer is alive); deadline: no sample in the
-  /// profile's deadline.
-  void on_edge_liveliness(size_t edge, bool alive);
-  void on_edge_deadline(size_t edge, bool missed);
-  /// One drain, in this order: the states, the plant's phases, the edge events, then the errors (an error
-  /// in hand is newer news than a deadline missed before it, so the edge ends ALIVE, not STALE).
+  /// In-edge j's writer is matched (DDS discovery), or no longer: unmatched once its participant is gone
+  /// (closed, or silent for the participant lease).  An unmatched writer that was matched is not waited
+  /// for.  (Not DDS liveliness: a finite liveliness lease, like a deadline, restarts a timer on every
+  /// sample written and received, and waking the timer thread twice per sample cost the swarm a third of
+  /// its speed: docs/benchmarks.md.)
+  void on_edge_writer(size_t edge, bool matched);
+  /// One drain, in this order: the states, the plant's phases, the edge events, then the errors.
   void on_drain(const AgentDrain& d, Seconds now);
   /// The adapter's view of discovery.
   void on_matching(const AgentMatching& m);
@@ -184,7 +184,7 @@ class AgentLockstep {
   struct Edge {
     std::map<std::int64_t, VirtualError> errors;  ///< by step
     bool lost = false;                            ///< timed out: not waited for until it sends again
-    bool alive = true, ever_alive = false, deadline_missed = false;
+    bool alive = true, ever_alive = false;  ///< its writer is matched; it has been
     std::uint64_t timeouts = 0;
     // Receive-side health.
     std::uint64_t received = 0, obtained = 0, window_count = 0;

@@ -81,16 +81,12 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       feed(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
     };
-    listener.liveliness = [this](fdds::DataReader* r, bool alive) {
+    listener.matched = [this](fdds::DataReader* r, bool matched) {
       const int j = edge_of(r);
       if (j < 0) return;
-      edge_flags[static_cast<size_t>(j)].alive.store(alive, std::memory_order_release);
-      edge_flags[static_cast<size_t>(j)].liveliness_changed.store(true, std::memory_order_release);
+      edge_flags[static_cast<size_t>(j)].matched.store(matched, std::memory_order_release);
+      edge_flags[static_cast<size_t>(j)].changed.store(true, std::memory_order_release);
       waker.wake();  // the main thread files it (this callback must not take `mutex`: see above)
-    };
-    listener.deadline = [this](fdds::DataReader* r) {
-      const int j = edge_of(r);
-      if (j >= 0) edge_flags[static_cast<size_t>(j)].deadline_missed.store(true, std::memory_order_release);
     };
     dds::listen(all_readers(), &listener);
   }
@@ -269,10 +265,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   void feed(AgentDrain& in, Seconds now) {
     for (size_t j = 0; j < edge_flags.size(); ++j) {
       EdgeFlags& f = edge_flags[j];
-      AgentDrain::EdgeEvent e{j, std::nullopt, false};
-      if (f.liveliness_changed.exchange(false, std::memory_order_acq_rel)) e.alive = f.alive.load(std::memory_order_acquire);
-      e.deadline_missed = f.deadline_missed.exchange(false, std::memory_order_acq_rel);
-      if (e.alive || e.deadline_missed) in.edge_events.push_back(e);
+      if (f.changed.exchange(false, std::memory_order_acq_rel))
+        in.edge_events.push_back({j, f.matched.load(std::memory_order_acquire)});
     }
     machine->on_drain(in, now);
   }
@@ -358,7 +352,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   PollLatch<AgentLockstep::Result> latch;  // under mutex
   std::atomic<bool> starting{true};  // the machine still waits for discovery
   struct EdgeFlags {  // written by the listener
-    std::atomic<bool> alive{true}, liveliness_changed{false}, deadline_missed{false};
+    std::atomic<bool> matched{false}, changed{false};
   };
   std::vector<EdgeFlags> edge_flags;  // per in-neighbour
   bool ready_logged = false;

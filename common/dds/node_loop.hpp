@@ -52,19 +52,15 @@ class Waker {
 class ForwardingListener : public eprosima::fastdds::dds::DataReaderListener {
  public:
   std::function<void(eprosima::fastdds::dds::DataReader*)> data;
-  std::function<void(eprosima::fastdds::dds::DataReader*, bool alive)> liveliness;
-  std::function<void(eprosima::fastdds::dds::DataReader*)> deadline;
+  /// The reader's matched writers changed: `matched`, whether it has any now.
+  std::function<void(eprosima::fastdds::dds::DataReader*, bool matched)> matched;
 
   void on_data_available(eprosima::fastdds::dds::DataReader* r) override {
     if (data) data(r);
   }
-  void on_liveliness_changed(eprosima::fastdds::dds::DataReader* r,
-                             const eprosima::fastdds::dds::LivelinessChangedStatus& st) override {
-    if (liveliness) liveliness(r, st.alive_count > 0);
-  }
-  void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* r,
-                                    const eprosima::fastdds::dds::RequestedDeadlineMissedStatus&) override {
-    if (deadline) deadline(r);
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* r,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& st) override {
+    if (matched) matched(r, st.current_count > 0);
   }
 };
 

@@ -10,8 +10,13 @@
                                        repairs a lost sample itself (a receiver with nothing new for a few round
                                        trips re-publishes what the other side needs; duplicates change nothing),
                                        in milliseconds, where RELIABLE waits for a heartbeat (docs/protocol.md)
-                        hfc_error      virtual errors: as lockstep, plus AUTOMATIC liveliness (a dead or stopped
-                                       neighbour goes NOT_ALIVE after 2 s) and a 0.5 s deadline (STALE)
+                        hfc_error      virtual errors: as lockstep.  No liveliness lease and no deadline: either
+                                       restarts a timer on every sample written and received (Fast DDS 2.9.1's
+                                       LivelinessManager and deadline timers), and waking the timer thread
+                                       twice per sample cost a third of the swarm's speed (docs/benchmarks.md).
+                                       Edge health is the agent's own (AgentLockstep: no sample for
+                                       dds.edge_stale_after is STALE, for dds.edge_lost_after LOST), and a dead
+                                       neighbour is one whose writer is unmatched (its participant's lease)
                         hfc_record     diagnostics, telemetry: RELIABLE, KEEP_ALL, several steps per sample, so the
                                        monitor sees every step; off the critical path
                         hfc_status     agent/plant status: last value per instance, TRANSIENT_LOCAL
@@ -157,12 +162,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- Edge health.  AUTOMATIC: the participant asserts liveliness (a BEST_EFFORT writer sends no
-             heartbeats, which MANUAL_BY_TOPIC needs).  A neighbour killed or stopped goes NOT_ALIVE after the
-             lease (reader: EDGE_LOST); no sample within the deadline makes the edge EDGE_STALE.  Keep these
-             equal to the scenario's dds.edge_lost_after and dds.edge_stale_after. -->
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration><announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
-        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
     </data_writer>
     <data_reader profile_name="hfc_error">
@@ -176,8 +175,6 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration><announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
-        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 
@@ -192,12 +189,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <!-- Edge health (issue: faults).  Every write asserts liveliness; an agent also asserts it while it
-             waits.  A neighbour killed or stopped goes NOT_ALIVE after the lease (reader: EDGE_LOST); no
-             sample within the deadline makes the edge EDGE_STALE.  Keep these equal to the scenario's
-             dds.edge_lost_after and dds.edge_stale_after. -->
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>2</sec></lease_duration></liveliness>
-        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
       <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
     </data_writer>
@@ -212,8 +203,6 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <liveliness><kind>MANUAL_BY_TOPIC</kind><lease_duration><sec>2</sec></lease_duration></liveliness>
-        <deadline><period><sec>0</sec><nanosec>500000000</nanosec></period></deadline>
       </qos>
     </data_reader>
 

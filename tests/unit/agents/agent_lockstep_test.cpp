@@ -258,9 +258,9 @@ TEST_F(AgentLockstepTest, ANeighbourSilentForHalfTheStepTimeoutIsMarkedLostAndNo
   EXPECT_EQ(out.commands.size(), 3u);  // waits for UAV 1's error of step 3
 }
 
-TEST_F(AgentLockstepTest, ANeighbourWhoseWriterIsNotAliveIsNotWaitedFor) {
-  ready();
-  m->on_edge_liveliness(0, false);
+TEST_F(AgentLockstepTest, ANeighbourWhoseWriterIsNoLongerMatchedIsNotWaitedFor) {
+  ready();  // start-up matching reported UAV 1's writer matched
+  m->on_edge_writer(0, false);
   m->on_state(state(0), now);
   m->poll(now);
   EXPECT_EQ(out.commands.size(), 1u);
@@ -495,25 +495,37 @@ TEST_F(AgentLockstepTest, AControllerThatDivergesEndsTheAgentWith3AndSaysSo) {
   EXPECT_EQ(out.commands.size(), 1u);  // step 0's only
 }
 
-TEST_F(AgentLockstepTest, ADrainFilesEdgeEventsBeforeErrorsSoAFreshSampleLeavesTheEdgeAlive) {
-  ready();
-  // Fed in the order the node happened to take them, the deadline missed before the sample would win.
+TEST_F(AgentLockstepTest, AWriterNeverMatchedIsWaitedForAndOneUnmatchedInADrainIsLost) {
+  AgentLockstep::Params p;
+  p.uav_id = 2;
+  m.emplace(s, p, out, now);
+  // An unmatch without a match before it is not taken as gone: its sample leaves the edge ALIVE.
+  m->on_edge_writer(0, false);
+  m->on_matching({true, true, 1, {false}, true});
   m->on_error(0, error_of_1(0), now);
-  m->on_edge_deadline(0, true);
-  EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kStale);
-  // A drain puts the edge's events first: the error in hand is the newer news.
-  AgentDrain d;
-  d.errors.emplace_back(0, error_of_1(1));
-  d.edge_events.push_back({0, std::nullopt, true});
-  m->on_drain(d, now);
   EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kAlive);
-  EXPECT_EQ(m->report(now).edges[0].received, 2u);
-  // A writer whose liveliness is lost in the same drain is LOST, whatever came with it.
-  AgentDrain lost;
-  lost.errors.emplace_back(0, error_of_1(2));
-  lost.edge_events.push_back({0, false, false});
-  m->on_drain(lost, now);
+  // Matched once (here by the start-up check, as a writer matched before the node listened would be),
+  // then unmatched in a drain that also brings its last error: LOST, and not waited for.
+  m->on_matching(all_matched());
+  AgentDrain d;
+  d.errors.emplace_back(0, error_of_1(0));
+  d.edge_events.push_back({0, false});
+  m->on_drain(d, now);
   EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kLost);
+  // Matched again (a restarted neighbour): ALIVE once its errors come.
+  AgentDrain back;
+  back.edge_events.push_back({0, true});
+  back.errors.emplace_back(0, error_of_1(1));
+  m->on_drain(back, now);
+  EXPECT_EQ(m->report(now).edges[0].state, EdgeHealthState::kAlive);
+}
+
+TEST_F(AgentLockstepTest, WithNothingFromANeighbourItsEdgeGoesStaleThenLostByAge) {
+  ready();
+  m->on_error(0, error_of_1(0), now);
+  EXPECT_EQ(m->report(now + s.dds.edge_stale_after - 0.01).edges[0].state, EdgeHealthState::kAlive);
+  EXPECT_EQ(m->report(now + s.dds.edge_stale_after + 0.01).edges[0].state, EdgeHealthState::kStale);
+  EXPECT_EQ(m->report(now + s.dds.edge_lost_after + 0.01).edges[0].state, EdgeHealthState::kLost);
 }
 
 TEST_F(AgentLockstepTest, ADrainFilesStatesAndThePlantPhaseBeforeErrors) {
