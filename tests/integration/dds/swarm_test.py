@@ -422,8 +422,10 @@ def monitor_pause(bin_dir, domain):
     """The monitor SIGSTOPped for 8 s (twice the 4 s participant lease) from t = 5 s, then resumed.  The
     writers drop it and match it again; it gives up the steps it missed (they are not resent: VOLATILE),
     names them in summary.json (missing_steps, dds.gaps), exits 0, and every row it recorded equals
-    hfc_sim's.  Before, it waited for the missed steps until "no new step for 30 s" (exit 4)."""
-    duration = 30
+    hfc_sim's.  Before, it waited for the missed steps until "no new step for 30 s" (exit 4).  The flight
+    must outlast the stop: 30 s of it took 8.4 s of wall time on 2026-12-21, so the swarm finished while the
+    monitor was stopped (then nobody is left to match it again, and it exits 4); 60 s take 15-25 s."""
+    duration = 60
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
                               "--out", os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
