@@ -19,7 +19,8 @@
                                        neighbour is one whose writer is unmatched (its participant's lease)
                         hfc_record     diagnostics, telemetry: RELIABLE, KEEP_ALL, several steps per sample, so the
                                        monitor sees every step; off the critical path
-                        hfc_status     agent/plant status: last value per instance, TRANSIENT_LOCAL
+                        hfc_status     agent/plant status: last value per instance, TRANSIENT_LOCAL; AUTOMATIC
+                                       liveliness, for the WLP traffic that keeps every participant's lease fresh
                         hfc_lockstep_reliable, hfc_error_reliable: the RELIABLE variants, for bench/ only
                         hfc_observe_record  hfc_topic's BEST_EFFORT reader of the record topics (reader only)
   maxInitialPeersRange is raised in code to 2N + 8 for a swarm of N UAVs.
@@ -271,6 +272,12 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <!-- A finite AUTOMATIC lease makes each participant's WLP assert its liveliness every 0.5 s to every
+             matched participant, the discovery server included.  Without one (the virtual errors had it until
+             2026-12-21), a client's lease at the server lapsed under 10 % loss, the server forgot its endpoints
+             ("has no associated participant"), and the plant never matched that agent again (dds_netns_netloss
+             failed 2 of 2).  Here it costs nothing: status samples come twice a second. -->
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration><announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
       </qos>
     </data_writer>
     <data_reader profile_name="hfc_status">
@@ -283,6 +290,7 @@
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>1</sec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration><announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period></liveliness>
       </qos>
     </data_reader>
   </profiles>
