@@ -3,15 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/monitor/ring3_graph.hpp"
+
 namespace hfc::monitor {
 namespace {
-
-FormationGraph ring3() {
-  // UAV i hears UAV i-1 (UAV 1 hears UAV 3), every b_i = 1.
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 3);
-  a(0, 2) = a(1, 0) = a(2, 1) = 1.0;
-  return FormationGraph(a, Eigen::VectorXd::Ones(3));
-}
 
 /// UAV 2's agent (process `pid`, started at `start`), with `stale` stale steps and `iid` drops on 1->2.
 AgentStatusSample uav2(std::int64_t pid, std::int64_t start, std::uint64_t stale, std::uint64_t iid,
