@@ -28,7 +28,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-constexpr Seconds kMaxWait = 0.001;          ///< a notification DDS never delivers costs at most this
+constexpr Seconds kMaxWait = 0.01;  ///< the main thread polls at least this often (its timers are the machine's wake_at)
 constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live console lags this at most
 constexpr Seconds kAckWait = 10.0;            ///< at the end: the monitor acknowledges the last batch
 

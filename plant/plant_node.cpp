@@ -30,7 +30,7 @@ namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
-constexpr Seconds kMaxWait = 0.001;          ///< a notification DDS never delivers costs at most this
+constexpr Seconds kMaxWait = 0.01;  ///< the main thread polls at least this often (its timers are the machine's wake_at)
 constexpr Seconds kTelemetryMaxAge = 0.05;   ///< telemetry batches: a live console lags this at most
 
 msg::UavMode to_msg(CommandMode m) {
