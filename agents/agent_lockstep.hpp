@@ -71,7 +71,6 @@ struct AgentDrain {
   std::vector<PlantPhase> plant;
   std::vector<EdgeEvent> edge_events;
   std::vector<std::pair<size_t, ErrorSample>> errors;  ///< (in-edge, sample)
-  bool empty() const { return states.empty() && plant.empty() && edge_events.empty() && errors.empty(); }
 };
 
 /// What the adapter's discovery says (DDS matching), for the start-up check.  Matched readers count

@@ -10,7 +10,7 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               own (as in docker compose: its record stream crosses the bridge): still exact.  A third kills the
               server with SIGKILL at t = 5 s: matched participants keep talking (the server only brokers
               discovery), the run completes, and it is still exact.
-  netloss     10 % random loss (nftables numgen) on the agents-1-3 host's egress for 20 s of a 40 s flight: the
+  netloss     10 % random loss (nftables numgen) on the agents-1-3 host's egress for 20 s of an 80 s flight: the
               protocol repairs every lost sample, so the run still equals hfc_sim's exactly; prints the step
               rate during the loss against the rate before it
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
@@ -239,7 +239,9 @@ def rate_over(log, wall_s):
 
 
 def netloss(bin_dir, domain):
-    duration = 40
+    # Long enough that the loss ends before the flight: a swarm that repairs quickly flies over 1 s of flight
+    # per wall second through its 20 s (a 40 s flight ended during it on 2026-12-21).
+    duration = 80
     with tempfile.TemporaryDirectory() as tmp, Hosts("10.77.3", Swarm.DS_HOSTS) as hosts, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
                               "--out", os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
