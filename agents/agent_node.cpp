@@ -10,6 +10,7 @@
 #include <spdlog/spdlog.h>
 
 #include "agents/agent_lockstep.hpp"
+#include "agents/agent_messages.hpp"
 #include "common/exit_code.hpp"
 #include "common/poll_latch.hpp"
 #include "app/heartbeat.hpp"
@@ -31,12 +32,6 @@ namespace {
 constexpr Seconds kMaxWait = 0.01;  ///< the main thread polls at least this often (its timers are the machine's wake_at)
 constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live console lags this at most
 constexpr Seconds kAckWait = 10.0;            ///< at the end: the monitor acknowledges the last batch
-
-msg::EdgeState to_msg(EdgeHealthState s) {
-  return s == EdgeHealthState::kAlive ? msg::EdgeState::EDGE_ALIVE
-         : s == EdgeHealthState::kStale ? msg::EdgeState::EDGE_STALE
-                                        : msg::EdgeState::EDGE_LOST;
-}
 
 }  // namespace
 
@@ -65,6 +60,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     command_sample.uav_id(static_cast<uint16_t>(opt.uav_id));
     diag.uav_id(static_cast<uint16_t>(opt.uav_id));
     outgoing.uav_id(static_cast<uint16_t>(opt.uav_id));
+    ending.uav_id(static_cast<uint16_t>(opt.uav_id));
     AgentLockstep::Params p;
     p.uav_id = opt.uav_id;
     p.expect_monitor = opt.expect_monitor;
@@ -111,81 +107,21 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     dds::put<4>(command_sample.motor_forces(), out.motor_forces);
     dds::write(command_writer, command_sample, *logger_);
     if (!diag_writer || repeat) return;
-    const auto& d = out.diag;
-    msg::AgentDiagnostics m;
-    m.step(k);
-    dds::put<3>(m.reference(), d.reference);
-    m.thrust(out.thrust);
-    dds::put<3>(m.tau(), out.tau);
-    dds::put<4>(m.motor_forces(), out.motor_forces);
-    dds::put<6>(m.w_hat(), d.w_hat);
-    dds::put<6>(m.x_tilde(), d.x_tilde);
-    dds::put<6>(m.s_tilde(), d.s_tilde);
-    dds::put<3>(m.delta_x_bar(), d.virtual_error.delta_x_bar);
-    dds::put<3>(m.s_bar(), d.s_bar);
-    dds::put<3>(m.u_bar(), d.u_bar);
-    dds::put<3>(m.delta_x_p(), d.delta_x_p);
-    dds::put<3>(m.s_p(), d.s_p);
-    dds::put<3>(m.attitude_ref(), d.attitude_ref);
-    dds::put<3>(m.zeta1(), d.zeta1);
-    dds::put<3>(m.zeta2(), d.zeta2);
-    dds::put<3>(m.delta_x_a(), d.delta_x_a);
-    dds::put<3>(m.s_a(), d.s_a_hat);
-    m.intro(d.intro);
-    m.flags(d.flags());
-    diag.steps().push_back(std::move(m));
+    diag.steps().push_back(diagnostics_msg(k, out));
     diag_batch.added(dds::monotonic_now());
   }
 
   void error(const ErrorSample& e, bool) override {
-    error_sample.uav_id(static_cast<uint16_t>(e.uav_id));
-    error_sample.step(e.step);
-    dds::put<3>(error_sample.delta_x_bar(), e.error.delta_x_bar);
-    dds::put<3>(error_sample.delta_v_bar(), e.error.delta_v_bar);
-    error_sample.has_previous(e.previous.has_value());
-    if (e.previous) {
-      dds::put<3>(error_sample.previous_delta_x_bar(), e.previous->delta_x_bar);
-      dds::put<3>(error_sample.previous_delta_v_bar(), e.previous->delta_v_bar);
-    }
+    put_error(e, error_sample);
     dds::write(error_writer, error_sample, *logger_);
   }
 
-  void end_of_records() override {
-    if (!diag_writer || diag_batch.empty()) return;
-    dds::write(diag_writer, diag, *logger_);
-    diag.steps().clear();
-    diag_batch.flushed();
+  void end_of_records() override {  // under `mutex`, from the machine: the run's last records
+    if (take_diagnostics(ending)) dds::write(diag_writer, ending, *logger_);
   }
 
   void status(const AgentReport& r) override {
-    msg::AgentStatus st;
-    for (const AgentReport::Edge& e : r.edges) {
-      msg::EdgeHealth h;
-      h.from_uav(static_cast<uint16_t>(e.from_uav));
-      h.rate_hz(e.rate_hz);
-      h.age_s(e.age_s);
-      h.received(e.received);
-      h.drops(e.drops);
-      h.state(to_msg(e.state));
-      h.injected_iid(e.injected.injected.dropped_iid);
-      h.injected_burst(e.injected.injected.dropped_burst);
-      h.injected_blackout(e.injected.injected.dropped_blackout);
-      h.stale_steps(e.injected.stale_steps);
-      h.timeouts(e.timeouts);
-      st.edges().push_back(h);
-    }
-    st.state_link().injected_iid(r.state_link.state_injected.dropped_iid);
-    st.state_link().injected_burst(r.state_link.state_injected.dropped_burst);
-    st.state_link().injected_blackout(r.state_link.state_injected.dropped_blackout);
-    st.state_link().predicted_steps(r.state_link.predicted_steps);
-    st.state_link().resyncs(r.state_link.resyncs);
-    st.uav_id(static_cast<uint16_t>(opt.uav_id));
-    st.phase(dds::to_msg(r.phase));
-    st.next_step(r.next_step);
-    st.start_step(r.start_step);
-    st.steps(r.steps);
-    st.invalid_inputs(r.invalid_inputs);
-    st.pid(static_cast<int64_t>(::getpid()));
+    msg::AgentStatus st = status_msg(r, opt.uav_id, static_cast<std::int64_t>(::getpid()));
     dds::write(status_writer, st, *logger_);
   }
 
@@ -195,15 +131,22 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   /// Writes the gathered diagnostics when due (main thread, without `mutex`: a RELIABLE KEEP_ALL write
   /// can block until the monitor acknowledges, which the listener thread may have to process).
   void flush_diagnostics(bool force) {
-    if (!diag_writer) return;
     {
       std::lock_guard<std::mutex> lock(mutex);
-      if (diag_batch.empty() || (!force && !diag_batch.due(dds::monotonic_now()))) return;
-      outgoing.steps().swap(diag.steps());
-      diag.steps().clear();
-      diag_batch.flushed();
+      if (!force && !diag_batch.due(dds::monotonic_now())) return;
+      if (!take_diagnostics(outgoing)) return;
     }
     dds::write(diag_writer, outgoing, *logger_);
+  }
+
+  /// Under `mutex`: the gathered diagnostics moved into `into` (false: none, or no monitor).  The main
+  /// thread writes `outgoing` without `mutex`, so the machine's end_of_records uses its own `ending`.
+  bool take_diagnostics(msg::AgentDiagnosticsBatch& into) {
+    if (!diag_writer || diag_batch.empty()) return false;
+    into.steps().swap(diag.steps());
+    diag.steps().clear();
+    diag_batch.flushed();
+    return true;
   }
 
   static int matched_count(fdds::DataReader* r) {
@@ -231,33 +174,14 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   void take(fdds::DataReader* r, AgentDrain& in) {
     fdds::SampleInfo info;
     if (r == state_reader) {
-      for (msg::UavState m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
-        if (!info.valid_data) continue;
-        StateSample st;
-        st.uav_id = m.uav_id();
-        st.step = m.step();
-        st.t = m.t();
-        st.state.x = dds::get<6>(m.x());
-        st.state.v = dds::get<6>(m.v());
-        st.final_step = m.final_step();
-        st.command_applied = m.command_applied();
-        st.agent_lost = m.agent_lost();
-        in.states.push_back(st);
-      }
+      for (msg::UavState m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) in.states.push_back(state_from_msg(m));
     } else if (r == plant_status_reader) {
       for (msg::PlantStatus m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) in.plant.push_back(dds::from_msg(m.phase()));
     } else if (const int j = edge_of(r); j >= 0) {
-      for (msg::VirtualError m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;) {
-        if (!info.valid_data) continue;
-        ErrorSample e;
-        e.uav_id = m.uav_id();
-        e.step = m.step();
-        e.error = {dds::get<3>(m.delta_x_bar()), dds::get<3>(m.delta_v_bar())};
-        if (m.has_previous())
-          e.previous = VirtualError{dds::get<3>(m.previous_delta_x_bar()), dds::get<3>(m.previous_delta_v_bar())};
-        in.errors.emplace_back(static_cast<size_t>(j), e);
-      }
+      for (msg::VirtualError m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data) in.errors.emplace_back(static_cast<size_t>(j), error_from_msg(m));
     }
   }
 
@@ -359,7 +283,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   std::uint64_t heartbeat_steps = 0;
 
   msg::MotorCommand command_sample;
-  msg::AgentDiagnosticsBatch diag, outgoing;
+  msg::AgentDiagnosticsBatch diag, outgoing, ending;  // gathering; written by the main thread; the last
   RecordBatch diag_batch;
   msg::VirtualError error_sample;
 };

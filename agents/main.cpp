@@ -7,6 +7,7 @@
 #include "agents/agent_node.hpp"
 #include "agents/rebuild_policy.hpp"
 #include "app/process_main.hpp"
+#include "app/realtime_scheduling.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"hfc_agent: one UAV's controller (virtual agent, neural observer, sliding-mode loops) over DDS"};
@@ -26,6 +27,8 @@ int main(int argc, char** argv) {
     }
     const auto& stop = hfc::app::stop_flag();
     try {
+      const auto rt = hfc::app::apply_realtime_scheduling(scenario->dds.rt_priority);  // before any DDS thread
+      if (rt.priority) log->info("real-time scheduling: {}", rt.describe());
       // A node cut off from the plant asks for a new one (agents/rebuild_policy.hpp says when to stop).
       hfc::agents::RebuildPolicy policy(scenario->dds.ready_timeout);
       for (;;) {

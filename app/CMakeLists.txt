@@ -13,6 +13,6 @@ add_library(hfc_heartbeat heartbeat.cpp)
 target_include_directories(hfc_heartbeat PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hfc_heartbeat PUBLIC hfc_cxx_standard PRIVATE hfc_warnings)
 
-add_library(hfc_app process_main.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp)
+add_library(hfc_app process_main.cpp realtime_scheduling.cpp ${PROJECT_BINARY_DIR}/generated/version.cpp)
 add_dependencies(hfc_app hfc_version_gen)
 target_link_libraries(hfc_app PUBLIC hfc_config hfc_heartbeat spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json PRIVATE hfc_warnings)

@@ -50,6 +50,7 @@ std::vector<std::string> CommonOptions::forwarded() const {
   if (transport) a.insert(a.end(), {"--transport", *transport});
   if (realtime) a.push_back("--realtime");
   if (rate_factor) a.insert(a.end(), {"--rate-factor", *rate_factor});
+  if (rt_priority) a.insert(a.end(), {"--rt-priority", *rt_priority});
   return a;
 }
 
@@ -72,9 +73,15 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool paces) {
   if (paces) {
     app.add_flag("--realtime", o.realtime, "pace steps to wall time instead of lockstep");
     app.add_option("--rate-factor", o.rate_factor, "real-time speed-up, with --realtime");
+    app.add_option("--rt-priority", o.rt_priority,
+                   "SCHED_FIFO priority 1-99 for this process, its memory locked (overrides dds.rt_priority; "
+                   "0: normal scheduling); refused, with the reason, where not permitted");
   } else {
     app.add_flag("--realtime", o.realtime, "the run is paced to wall time (as the plant was told); this program does not pace");
     app.add_option("--rate-factor", o.rate_factor, "the run's real-time speed-up (as the plant was told)");
+    app.add_option("--rt-priority", o.rt_priority,
+                   "the plant's and agents' SCHED_FIFO priority (checked; this program is not in the control "
+                   "loop and keeps normal scheduling)");
   }
 }
 
@@ -87,6 +94,7 @@ ScenarioOverrides overrides(const CommonOptions& o, std::vector<SetOverride> ext
   if (o.transport) ov.sets.push_back({"--transport", "dds.transport", *o.transport});
   if (o.realtime) ov.sets.push_back({"--realtime", "dds.realtime", "true"});
   if (o.rate_factor) ov.sets.push_back({"--rate-factor", "dds.rate_factor", *o.rate_factor});
+  if (o.rt_priority) ov.sets.push_back({"--rt-priority", "dds.rt_priority", *o.rt_priority});
   return ov;
 }
 

@@ -37,7 +37,7 @@ struct CommonOptions {
   std::vector<std::string> sets;  ///< --set key.path=value, in order
   bool print_config = false;
   // As typed: the loader parses and checks them like the file (a number that is not, an empty one).
-  std::optional<std::string> duration, domain, transport, rate_factor;
+  std::optional<std::string> duration, domain, transport, rate_factor, rt_priority;
   bool realtime = false;
 
   /// These, as command-line arguments again, exactly as given (for the launcher's children).
@@ -46,7 +46,7 @@ struct CommonOptions {
 
 /// --config, --set, --print-config, --duration.
 void add_config_options(CLI::App& app, CommonOptions& o);
-/// add_config_options, plus --domain, --transport, --realtime, --rate-factor.  `paces`: this program
+/// add_config_options, plus --domain, --transport, --realtime, --rate-factor, --rt-priority.  `paces`: this program
 /// paces the loop (the plant, the agents); the others only read whether the run is paced.
 void add_common_options(CLI::App& app, CommonOptions& o, bool paces = true);
 

@@ -84,3 +84,4 @@ dds:
   #   rejoins; >= 1.5 x step_timeout, and 2 x step_timeout unless given
   realtime: false                  # false: lockstep (exact); true: paced to wall time
   rate_factor: 1.0                 # real-time speed-up
+  rt_priority: 0                   # the plant's and agents' SCHED_FIFO priority 1-99 (needs CAP_SYS_NICE); 0: normal

@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/process_main.hpp"
+#include "app/realtime_scheduling.hpp"
 #include "monitor/run_directory.hpp"
 #include "launch/child_process.hpp"
 #include "launch/discovery_server.hpp"
@@ -118,6 +119,12 @@ int main(int argc, char** argv) {
         log->error("--discovery-server: fast-discovery-server is not on PATH (Debian package fastdds-tools)");
         return hfc::app::kFailure;
       }
+    }
+
+    // Refused once, here, rather than by every child alike after they have started.
+    if (const std::string why = hfc::app::realtime_scheduling_refusal(scenario->dds.rt_priority); !why.empty()) {
+      log->error("{}", why);
+      return hfc::app::kFailure;
     }
 
     // The same options for every child, exactly as the user typed them (the children load and check

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/process_main.hpp"
+#include "app/realtime_scheduling.hpp"
 #include "plant/plant_node.hpp"
 
 int main(int argc, char** argv) {
@@ -18,6 +19,8 @@ int main(int argc, char** argv) {
     if (!scenario) return exit_code;
     const auto& stop = hfc::app::stop_flag();
     try {
+      const auto rt = hfc::app::apply_realtime_scheduling(scenario->dds.rt_priority);  // before any DDS thread
+      if (rt.priority) log->info("real-time scheduling: {}", rt.describe());
       hfc::plant::PlantNode node(*scenario, {.expect_monitor = !no_monitor, .stats_file = stats}, log);
       return node.run(stop);
     } catch (const std::exception& e) {

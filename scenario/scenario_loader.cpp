@@ -458,6 +458,10 @@ Scenario parse_tree(const std::string& yaml_text, const std::string& source, con
     d.read("step_timeout", s.dds.step_timeout, false, positive());
     d.read("realtime", s.dds.realtime);
     d.read("rate_factor", s.dds.rate_factor, false, positive());
+    d.read("rt_priority", s.dds.rt_priority, false, [](const int& v) -> std::optional<std::string> {
+      if (v >= 0 && v <= 99) return std::nullopt;
+      return "must be 0 (normal scheduling) or a SCHED_FIFO priority in [1, 99], got " + std::to_string(v);
+    });
     d.read("edge_stale_after", s.dds.edge_stale_after, false, positive());
     d.read("edge_lost_after", s.dds.edge_lost_after, false, positive());
     s.dds.rebuild_after = 2.0 * s.dds.step_timeout;

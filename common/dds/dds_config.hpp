@@ -13,6 +13,9 @@ struct DdsConfig {
   double step_timeout = 10.0;         ///< [s] a lockstep wait longer than this is an error
   bool realtime = false;              ///< pace steps to wall time instead of lockstep
   double rate_factor = 1.0;           ///< real-time speed-up (2 = twice as fast as real time), > 0
+  /// The plant's and the agents' SCHED_FIFO priority, 1..99, with their memory locked
+  /// (app/realtime_scheduling.hpp); 0: normal scheduling.  The monitor is not in the loop and ignores it.
+  int rt_priority = 0;
   double edge_stale_after = 0.5;      ///< [s] wall time without a sample before an edge shows STALE
   double edge_lost_after = 2.0;       ///< [s] ... and LOST; > edge_stale_after
   /// [s] an agent that, once flying, gets no state from the plant, or only states saying its commands

@@ -175,6 +175,35 @@ def launch_forwards_exactly(tmp):
           "hfc_launch --rate-factor 1e-7: exit %s\n%s" % (code, out[-2000:]))
 
 
+# --- 12. Real-time scheduling: out of range is a configuration error; not permitted, a refusal with the
+#     reason before anything starts, never a silent run at normal scheduling. -----------------------------
+def rt_priority(tmp):
+    for prog in built([["hfc_plant"], ["hfc_agent", "--uav", "1"], ["hfc_monitor"], ["hfc_launch"]]):
+        expect_refused(prog + ["--config", PAPER, "--rt-priority", "100", "--print-config"],
+                       "--rt-priority (dds.rt_priority): must be 0 (normal scheduling) or a SCHED_FIFO priority in "
+                       "[1, 99], got 100", prog[0] + " --rt-priority 100")
+    bad = write(os.path.join(tmp, "rtp.yaml"), "extends: %s\ndds: {rt_priority: 1.5}\n" % PAPER)
+    expect_refused(["hfc_sim", "--config", bad, "--print-config"], "dds.rt_priority", "hfc_sim rt_priority 1.5")
+    setpriv = shutil.which("setpriv")
+    if os.geteuid() != 0 or not setpriv:
+        print("  rt_priority: not root or no setpriv: the refusal without CAP_SYS_NICE is not tried")
+        return
+    drop = [setpriv, "--bounding-set", "-sys_nice", "--inh-caps", "-sys_nice"]
+    needle = "dds.rt_priority 20: cannot take SCHED_FIFO: Operation not permitted (needs root, CAP_SYS_NICE"
+    for prog in [["hfc_launch", "--out", os.path.join(tmp, "o")], ["hfc_plant"], ["hfc_agent", "--uav", "2"]]:
+        t0 = time.time()
+        p = subprocess.run(drop + [os.path.join(BIN, prog[0])] + prog[1:] +
+                           ["--config", PAPER, "--rt-priority", "20", "--domain", "132"],
+                           capture_output=True, text=True, timeout=60)
+        out = p.stdout + p.stderr
+        no_abort(p.returncode, out, prog[0])
+        check(p.returncode == 1 and needle in out, "%s without CAP_SYS_NICE: exit %s\n%s" % (
+            prog[0], p.returncode, out[-2000:]))
+        check("started" not in out and time.time() - t0 < 10, "%s started something before refusing:\n%s" % (
+            prog[0], out[-2000:]))
+    check(not os.path.exists(os.path.join(tmp, "o")), "a refused launch created its output directory")
+
+
 # --- 3. --out equal to the config's directory overwrote a config named config.yaml. --------------------
 def out_holds_the_config(tmp):
     d = os.path.join(tmp, "cfgdir")
@@ -319,7 +348,7 @@ def fuzz(tmp):
 
 
 CASES = [non_scalar_keys, duplicate_keys, not_regular_files, absurd_sizes, command_line_numbers,
-         launch_forwards_exactly, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
+         launch_forwards_exactly, rt_priority, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
 
 
 def main():
@@ -328,7 +357,7 @@ def main():
     for case in CASES:
         if wanted and case.__name__ not in wanted:
             continue
-        if WITHOUT_DDS and case in (launch_forwards_exactly,):
+        if WITHOUT_DDS and case in (launch_forwards_exactly, rt_priority):
             print("skip %s (no DDS programs in this build)" % case.__name__)
             continue
         tmp = tempfile.mkdtemp(prefix="hfc_bad_input_")

@@ -6,6 +6,7 @@ function(hfc_unit_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS unit)
 endfunction()
 
+add_subdirectory(app)
 add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(agents)

@@ -186,19 +186,60 @@ def sockets(bin_dir, domain, transport):
 
 
 RT_FACTOR = 1.0
+RT_PRIORITY = 20
+
+
+def thread_policies(pid):
+    """{tid: (policy, rt_priority)} of a running process's threads, from /proc (policy 1 is SCHED_FIFO)."""
+    out = {}
+    for tid in os.listdir("/proc/%d/task" % pid):
+        try:
+            f = open("/proc/%d/task/%s/stat" % (pid, tid)).read().rsplit(")", 1)[1].split()
+        except (FileNotFoundError, ProcessLookupError):
+            continue
+        out[int(tid)] = (int(f[38]), int(f[37]))  # fields 41 (policy) and 40 (rt_priority), after "pid (comm)"
+    return out
+
+
+def scheduling_of_children(log_path, deadline):
+    """Once the flight runs: {name: {tid: (policy, prio)}} for the plant, the agents and the monitor."""
+    while time.time() < deadline:
+        log = open(log_path).read()
+        pids = {m.group(1): int(m.group(2)) for m in re.finditer(r"started (\S+) \(pid (\d+)\)", log)}
+        if len(pids) == 8 and "all 6 agents ready" in log:
+            time.sleep(0.5)  # every participant's threads exist once the flight runs
+            try:
+                return {name: thread_policies(pid) for name, pid in pids.items()}
+            except FileNotFoundError:
+                return None
+        time.sleep(0.05)
+    return None
 
 
 def realtime(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        # Real time at the paper's 1 kHz.  The lockstep runs at about 1,700-2,500 steps/s here, so the
-        # agents keep up with most steps; on 2 cores for 8 processes some commands come late and the plant
-        # holds the last one (about 2 % of the commands, and 3 % of the steps missed their deadline, on
-        # 2026-12-21).  Pacing that failed would hold nearly every command.
+        # Real time at the paper's 1 kHz, the plant and the agents at SCHED_FIFO where this user may
+        # (docs/architecture.md#real-time: on 2 cores for 8 processes some commands come late and the
+        # plant holds the last one; pacing that failed would hold nearly every command).
+        rt = os.geteuid() == 0
         launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "3", "--realtime", "--rate-factor",
-                                             str(RT_FACTOR), "--out", os.path.join(tmp, "dds"), "--quiet"])
+                                             str(RT_FACTOR), "--out", os.path.join(tmp, "dds"), "--quiet"] +
+               (["--rt-priority", str(RT_PRIORITY)] if rt else []))
+        sched = scheduling_of_children(os.path.join(tmp, "launch.log"), time.time() + 60) if rt else None
         codes = procs.wait_all(120)
         check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
         log = open(os.path.join(tmp, "launch.log")).read()
+        if rt:
+            check(sched is not None, "the processes' scheduling was not read during the flight:\n" + log[-2000:])
+            for name, threads in sched.items():
+                want = (0, 0) if name == "monitor" else (1, RT_PRIORITY)  # the monitor is not in the loop
+                wrong = {t: p for t, p in threads.items() if p != want}
+                check(threads and not wrong, "%s: %d thread(s), these not (policy, priority) %s: %s" % (
+                    name, len(threads), want, wrong))
+            check(log.count("real-time scheduling: SCHED_FIFO priority %d" % RT_PRIORITY) == 7,
+                  "the plant and 6 agents do not all log their scheduling:\n" + log[-2000:])
+            print("SCHED_FIFO %d: %d threads of the plant and agents; the monitor's %d at normal scheduling" % (
+                RT_PRIORITY, sum(len(t) for n, t in sched.items() if n != "monitor"), len(sched["monitor"])))
         m = re.search(r"done: 3000 steps in ([0-9.]+) s .* (\d+) held, (\d+) deadline misses", log)
         check(m, "no plant summary:\n" + log[-2000:])
         wall = float(m.group(1))

@@ -9,3 +9,7 @@ hfc_unit_test(hfc_uav_agent_test SOURCES uav_agent_test.cpp LIBS hfc_uav_agent h
 hfc_unit_test(hfc_agent_lockstep_test SOURCES agent_lockstep_test.cpp LIBS hfc_agent_lockstep hfc_config)
 # When a cut-off agent rebuilds its participant (agents/main.cpp), with a fake clock.
 hfc_unit_test(hfc_rebuild_policy_test SOURCES rebuild_policy_test.cpp LIBS hfc_common)
+if(HFC_BUILD_DDS)
+  # Every field of the agent's samples in its IDL place, and back.
+  hfc_unit_test(hfc_agent_messages_test SOURCES agent_messages_test.cpp LIBS hfc_agent_messages)
+endif()
