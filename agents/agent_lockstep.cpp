@@ -464,6 +464,7 @@ AgentLockstep::Result AgentLockstep::poll(Seconds now) {
           publish_error(true);
           last_publish_ = now;
           ++repairs_;
+          repair_.repaired();
         }
         Seconds wake = std::min(stage_since_ + wait, last_status_ + kStatusPeriod);
         if (lockstep_) wake = std::min(wake, last_publish_ + repair_.after());
@@ -495,6 +496,7 @@ AgentLockstep::Result AgentLockstep::poll(Seconds now) {
           publish_error(true);
           last_publish_ = now;
           ++repairs_;
+          repair_.repaired();
         }
         return {Outcome::kContinue, 0,
                 std::min({errors_deadline_, last_status_ + kStatusPeriod, last_publish_ + repair_.after()})};

@@ -32,22 +32,50 @@ enum class LogLevel { kDebug, kInfo, kWarn, kError };
 /// side needs to answer (the lockstep streams are BEST_EFFORT: a lost sample is repaired this way,
 /// never by a heartbeat).  Adapts to the measured step time: `factor` x the running mean, within
 /// [min, max].  A repair that comes too early costs a duplicate, which every receiver ignores.
+///
+/// Two regimes, by how often repairs were needed lately (a running share of the events "a step
+/// completed without a repair" and "a repair fired", over about the last 1/kLossWeight of them):
+///   calm   (no loss seen): factor x mean within [min, max]; a late sample is far likelier than a lost one
+///   lossy  (the share rose above kEnterLossy, until it falls below kLeaveLossy): lossy_factor x mean
+///          within [lossy_min, max], since a wait is then likelier a loss than a late answer.
+/// Measured (docs/faults.md): always lossy repaired 3-4 times as often without loss and ran 5-10 % slower;
+/// always calm ran at 45-50 % of the lossless rate under 10 % loss, against 64-79 % lossy.
 class RepairTimer {
  public:
-  RepairTimer(Seconds min, Seconds max, double factor = 4.0) : min_(min), max_(max), factor_(factor), mean_(min) {}
+  static constexpr double kLossWeight = 0.01;
+  static constexpr double kEnterLossy = 0.05, kLeaveLossy = 0.02;
+
+  RepairTimer(Seconds min, Seconds max, double factor = 4.0, Seconds lossy_min = -1.0, double lossy_factor = 2.5)
+      : min_(min), max_(max), lossy_min_(lossy_min < 0.0 ? 0.5 * min : lossy_min), factor_(factor),
+        lossy_factor_(lossy_factor), mean_(min) {}
   /// A step (or wait) that completed without a repair took `dt`.
   void sample(Seconds dt) {
     if (dt > 0.0 && dt < max_) mean_ += 0.05 * (dt - mean_);
+    loss(0.0);
   }
+  /// A repair fired (the wait reached after()).
+  void repaired() { loss(1.0); }
+  bool lossy() const { return lossy_; }
+  /// The running share of repairs among the recent events, in [0, 1].
+  double loss_share() const { return share_; }
   Seconds after() const {
-    const Seconds a = factor_ * mean_;
-    return a < min_ ? min_ : (a > max_ ? max_ : a);
+    const Seconds lo = lossy_ ? lossy_min_ : min_;
+    const Seconds a = (lossy_ ? lossy_factor_ : factor_) * mean_;
+    return a < lo ? lo : (a > max_ ? max_ : a);
   }
 
  private:
-  Seconds min_, max_;
-  double factor_;
+  void loss(double event) {
+    share_ += kLossWeight * (event - share_);
+    if (!lossy_ && share_ > kEnterLossy) lossy_ = true;
+    if (lossy_ && share_ < kLeaveLossy) lossy_ = false;
+  }
+
+  Seconds min_, max_, lossy_min_;
+  double factor_, lossy_factor_;
   Seconds mean_;
+  double share_ = 0.0;
+  bool lossy_ = false;
 };
 
 }  // namespace hfc

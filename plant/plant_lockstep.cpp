@@ -399,6 +399,7 @@ PlantLockstep::Result PlantLockstep::poll(Seconds now) {
         if (lockstep_ && now - last_states_ >= repair_.after()) {
           publish_states(false, true, now);
           ++repairs_;
+          repair_.repaired();
           repaired_this_step_ = true;
         }
         Seconds wake = deadline_;

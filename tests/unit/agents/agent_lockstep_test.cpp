@@ -585,6 +585,44 @@ TEST(RepairTimer, FollowsTheMeasuredStepTimeWithinItsBounds) {
   EXPECT_DOUBLE_EQ(t.after(), 0.05);  // never above max
 }
 
+TEST(RepairTimer, RepairsSoonerWhileRepairsAreNeededAndCalmsDownAfter) {
+  RepairTimer t(0.002, 0.05, 4.0);  // lossy: 2.5 x the mean, at least 1 ms
+  for (int i = 0; i < 500; ++i) t.sample(0.0003);
+  EXPECT_FALSE(t.lossy());
+  EXPECT_DOUBLE_EQ(t.after(), 0.002);
+  // A few late answers (a stall of the machine) are not a lossy link.
+  for (int i = 0; i < 4; ++i) t.repaired();
+  EXPECT_FALSE(t.lossy()) << t.loss_share();
+  for (int i = 0; i < 300; ++i) t.sample(0.0003);
+  EXPECT_LT(t.loss_share(), 0.003);
+  // One step in five needs a repair (10 % loss on a link a step crosses twice): lossy within 60 events.
+  int entered = -1;
+  for (int i = 0; i < 500 && entered < 0; ++i) {
+    if (i % 5 == 0)
+      t.repaired();
+    else
+      t.sample(0.0003);
+    if (t.lossy()) entered = i;
+  }
+  ASSERT_GE(entered, 0);
+  EXPECT_LT(entered, 60);
+  EXPECT_DOUBLE_EQ(t.after(), 0.001);  // 2.5 x 0.3 ms is under the lossy floor
+  for (int i = 0; i < 500; ++i) t.sample(0.0008);
+  EXPECT_FALSE(t.lossy());  // calm again once the share fell under 2 %
+  EXPECT_NEAR(t.after(), 0.0032, 1e-4);
+  // Hysteresis: lossy from above 5 % until below 2 %, so a share in between keeps the regime.
+  for (int i = 0; i < 40; ++i) t.repaired();
+  ASSERT_TRUE(t.lossy());
+  int left = -1;
+  for (int i = 0; i < 1000 && left < 0; ++i) {
+    t.sample(0.0008);
+    if (!t.lossy()) left = i;
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_LT(t.loss_share(), RepairTimer::kLeaveLossy);
+  EXPECT_GT(t.loss_share(), (1.0 - RepairTimer::kLossWeight) * RepairTimer::kLeaveLossy - 1e-12);
+}
+
 TEST(RecordBatch, FlushesByCountOrAge) {
   RecordBatch b(3, 0.05);
   EXPECT_FALSE(b.due(0.0));
