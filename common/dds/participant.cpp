@@ -71,15 +71,21 @@ void readdress(List& list, const std::string& address) {
 }
 
 /// Moves a UDP profile from 127.0.0.1 to `address` and, if given, replaces its initial peers by
-/// `peers` (one address per host).  Throws with the reason on a bad address.
+/// `peers` (one address per host).  On loopback it raises the UDP message size to
+/// kLoopbackMessageSize (participant.hpp).  Throws with the reason on a bad address.
 void place(fdds::DomainParticipantQos& qos, const std::string& address, const std::vector<std::string>& peers) {
   if (!unicast_ipv4(address))
     throw std::runtime_error("dds.address / HFC_DDS_ADDRESS '" + address + "' is not a unicast IPv4 address");
   bool udp = false;
-  for (const auto& t : qos.transport().user_transports)
-    if (auto d = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t)) {
+  for (auto& t : qos.transport().user_transports)
+    if (auto shared = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t)) {
+      // A copy: the profile's descriptor is shared by every participant made from it in this process.
+      auto d = std::make_shared<UDPv4TransportDescriptor>(*shared);
+      t = d;
       udp = true;
       d->interfaceWhiteList = {address};
+      if (address.rfind("127.", 0) == 0 && d->maxMessageSize < kLoopbackMessageSize)
+        d->maxMessageSize = kLoopbackMessageSize;
     }
   if (!udp) {
     if (address != "127.0.0.1" || !peers.empty())

@@ -4,6 +4,7 @@
 // reason) any participant profile that could leave loopback: builtin transports on, a UDP transport
 // without an interface whitelist, or a multicast locator.  Readers and writers are created from
 // endpoint profiles by name, so QoS lives in config/dds/*.xml and not in code.
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -28,6 +29,12 @@ void load_profiles(const DdsConfig& cfg);
 
 /// Participant profile for the configured transport: "hfc_shm" or "hfc_udp".
 std::string participant_profile(const DdsConfig& cfg);
+
+/// The UDP message size on loopback [bytes].  The profile's 1400 bytes split a record batch (about
+/// 16 kB) into 12 DATA_FRAGs, so that across a lossy link between hosts a lost one is repaired alone;
+/// on one host's loopback nothing is lost on the wire, and the batch goes as one datagram: with the
+/// monitor, 3,010-3,025 steps/s against 2,699-2,724 (docs/dds.md).
+inline constexpr std::uint32_t kLoopbackMessageSize = 65000;
 
 /// The UDP address this process binds to: env HFC_DDS_ADDRESS, else dds.address.
 std::string bound_address(const DdsConfig& cfg);

@@ -43,7 +43,9 @@
         <!-- RTPS messages of at most 1400 bytes: a larger sample (a record batch, about 16 kB) is split into
              DATA_FRAGs that fit one Ethernet frame each, and a lost one is repaired alone.  Without this a
              16 kB sample left as one UDP datagram of 12 IP fragments; across a lossy link (namespaces,
-             containers) one lost fragment lost it all, and 10 % loss lost 72 % of the batches. -->
+             containers) one lost fragment lost it all, and 10 % loss lost 72 % of the batches.  On one
+             host's loopback (dds.address 127.x) hfc raises it to 65000 bytes, one datagram per batch: nothing
+             is lost on the wire there, and the fragments cost 11 % of the steps/s (common/dds/participant.hpp). -->
         <maxMessageSize>1400</maxMessageSize>
         <!-- 2 MiB socket buffers (the kernel's default is 208 kB; net.core.rmem_max caps what is granted).
              The record stream arrives in bursts of DATA_FRAGs; across a bridge the monitor's container dropped

@@ -3,3 +3,7 @@ hfc_unit_test(hfc_common_test
           input_gain_test.cpp angle_trig_test.cpp fault_model_test.cpp discovery_servers_test.cpp
           shm_ports_test.cpp poll_latch_test.cpp
   LIBS hfc_common)
+if(HFC_BUILD_DDS)
+  # A real participant on UDP loopback, built from config/dds/hfc_profiles.xml.
+  hfc_unit_test(hfc_participant_test SOURCES dds/participant_test.cpp LIBS hfc_dds)
+endif()
