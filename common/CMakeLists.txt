@@ -1,5 +1,5 @@
 # The lowest layer, shared by every process: pure math and plain data (no DDS, no I/O, no YAML).
-add_library(hfc_common formation_graph.cpp fault_model.cpp discovery_servers.cpp shm_ports.cpp)
+add_library(hfc_common formation_graph.cpp fault_model.cpp discovery_servers.cpp shm_ports.cpp uav_list.cpp)
 # Installed under include/hfc (cmake/install.cmake): "common/...", "agents/..." as in the source tree.
 # Every folder's headers are included by their path from the source root; tests/layering_test.py
 # fails on an include that points up the layers.

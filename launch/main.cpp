@@ -22,6 +22,7 @@
 
 #include "app/process_main.hpp"
 #include "app/realtime_scheduling.hpp"
+#include "common/uav_list.hpp"
 #include "monitor/run_directory.hpp"
 #include "launch/child_process.hpp"
 #include "launch/discovery_server.hpp"
@@ -56,6 +57,12 @@ int main(int argc, char** argv) {
   app.add_flag("--no-monitor", no_monitor, "run without a monitor (plant and agents do not wait for one)");
   app.add_flag("--quiet", quiet, "pass --quiet to the monitor");
   app.add_option("--stats", stats, "pass --stats FILE to the plant (bench/)");
+  int per_process = 1;
+  app.add_option("--agents-per-process", per_process,
+                 "agents per hfc_agent process (an agent container, hfc_agent --uavs): consecutive UAVs in "
+                 "groups of this many; 1, the default, is one process per UAV")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   return hfc::app::run(app, argc, argv, [&]() -> int {
     auto [log, scenario, exit_code] = hfc::app::start(common, "launch");
     if (!scenario) return exit_code;
@@ -200,7 +207,14 @@ int main(int argc, char** argv) {
         if (tui) extra.insert(extra.end(), {"--view", "tui"});
         start("monitor", "hfc_monitor", extra, !tui);
       }
-      for (int id : agents) start("agent-" + std::to_string(id), "hfc_agent", {"--uav", std::to_string(id)});
+      for (const std::vector<int>& group : hfc::group_uavs({agents.begin(), agents.end()}, per_process)) {
+        if (per_process == 1) {
+          start("agent-" + std::to_string(group.front()), "hfc_agent", {"--uav", std::to_string(group.front())});
+        } else {
+          const std::string list = hfc::uav_list_text(group);
+          start("agents-" + list, "hfc_agent", {"--uavs", list});
+        }
+      }
       if (want_plant) start("plant", "hfc_plant", stats.empty() ? std::vector<std::string>{} : std::vector<std::string>{"--stats", stats});
     } catch (const std::exception& e) {
       log->error("{}", e.what());

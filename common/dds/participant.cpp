@@ -15,6 +15,8 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/attributes/LibrarySettingsAttributes.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
@@ -150,6 +152,14 @@ void load_profiles(const DdsConfig& cfg) {
       }
     if (factory()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
       error = file + " (" + source + "): Fast DDS cannot load this XML profiles file";
+    // No intra-process delivery, whatever a profiles file says: it runs a reader's listener in the
+    // writer's thread, and an agent writes under its own mutex, so in an agent container (hfc_agent
+    // --uavs) a cycle of the graph within one process re-entered that mutex and deadlocked (the paper's
+    // ring in one process: 143 steps/s, 15,841 repairs in 3 s).  Participants of one process talk over
+    // the transport, as those of different processes do (docs/dds.md).
+    eprosima::fastrtps::LibrarySettingsAttributes library;
+    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   });
   if (!error.empty()) throw std::runtime_error(error);
 }
@@ -217,6 +227,10 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
     if (auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t))
       udp->maxInitialPeersRange = std::max(udp->maxInitialPeersRange, range);
   qos.name(name);
+  // One participant at a time per process (an agent container makes several, in threads): an SHM
+  // participant id is chosen as one whose port files do not exist yet, and they exist once it is created.
+  static std::mutex creating;
+  std::lock_guard<std::mutex> one_at_a_time(creating);
   if (cfg.transport == "shm" && qos.wire_protocol().participant_id < 0) {
     // Never reopen an SHM port another process may still hold a stale mapping of (common/shm_ports.hpp).
     // HFC_SHM_PARTICIPANT_ID=auto leaves the choice to Fast DDS, a number forces one (diagnostics).

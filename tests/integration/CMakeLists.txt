@@ -37,6 +37,10 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(faults_equality_shm 112 900 equality shm config/faults/mixed.yaml)
   hfc_swarm_test(faults_equality_udp 113 900 equality udp config/faults/mixed.yaml)
   hfc_swarm_test(kill_restart 114 1200 kill_restart)
+  # Agent containers (hfc_agent --uavs): the paper's ring in one process, and the bidirectional ring
+  # split 4 + 2 (cycles of the graph within a process and across), each equal to hfc_sim.
+  hfc_swarm_test(containers_shm 122 900 equality shm config/paper.yaml 6)
+  hfc_swarm_test(containers_udp 123 900 equality udp config/paper_bidirectional.yaml 4)
   hfc_swarm_test(hostile 115 300 hostile)
   hfc_swarm_test(monitor_pause 117 300 monitor_pause)
   hfc_swarm_test(plant_pause 118 900 plant_pause)

@@ -48,17 +48,27 @@ def launch(procs, bin_dir, tmp, domain, args, name="launch"):
     return procs.start(name, [os.path.join(bin_dir, "hfc_launch"), "--domain", str(domain)] + args, tmp)
 
 
-def equality(bin_dir, domain, transport, config=PAPER):
+def equality(bin_dir, domain, transport, config=PAPER, agents_per_process="1"):
     config = os.path.join(harness.SOURCE, config)
     duration = os.environ.get("HFC_EQUALITY_DURATION", "20")
+    per = int(agents_per_process)
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", config, "--duration", duration, "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
         launch(procs, bin_dir, tmp, domain, ["--config", config, "--duration", duration, "--transport", transport,
-                                             "--out", os.path.join(tmp, "dds"), "--quiet"])
+                                             "--out", os.path.join(tmp, "dds"), "--quiet",
+                                             "--agents-per-process", str(per)])
         codes = procs.wait_all(600)
         check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        log = open(os.path.join(tmp, "launch.log")).read()
+        started = re.findall(r"started (agents?-[0-9,-]+) \(pid (\d+)\)", log)
+        n = json.load(open(os.path.join(tmp, "sim", "summary.json")))["n_uavs"]
+        check(len(started) == -(-n // per) and len({pid for _, pid in started}) == len(started),
+              "%d UAVs in processes of %d: started %s" % (n, per, started))
+        done = re.findall(r"\[agent-(\d+)\] \[info\] done: " if per > 1 else r"\[agent-(\d+) *\] \S+ \[info\] done: ",
+                          log)
+        check(sorted(int(i) for i in done) == list(range(1, n + 1)), "agents that logged done: %s" % done)
         worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), os.path.join(tmp, "dds"))
         run_consistency.run(os.path.join(tmp, "dds"))  # the monitor's CSV says what its columns hold
         summary = json.load(open(os.path.join(tmp, "dds", "summary.json")))
@@ -67,8 +77,9 @@ def equality(bin_dir, domain, transport, config=PAPER):
         check(summary["faults"] == sim_faults, "fault counts differ:\n dds %s\n sim %s" % (summary["faults"], sim_faults))
         injected = sum(v for link in ("edges", "command", "state") for c in sim_faults[link].values()
                        for k, v in c.items() if k.startswith("dropped_"))
-        print("%s: %d rows equal to hfc_sim, max relative difference %.3g; %d injected drops counted alike" % (
-            transport, rows, worst, injected))
+        print("%s, %d agent process(es) [%s]: %d rows equal to hfc_sim, max relative difference %.3g; %d injected "
+              "drops counted alike" % (transport, len(started), " ".join(name for name, _ in started), rows, worst,
+                                       injected))
 
 
 def paper120(bin_dir, domain):
