@@ -204,6 +204,23 @@ def rt_priority(tmp):
     check(not os.path.exists(os.path.join(tmp, "o")), "a refused launch created its output directory")
 
 
+# --- 13. Agent containers: a bad UAV list is exit 2 naming the flag and the reason, before any DDS. ------
+def agent_lists(tmp):
+    for args, needle in [(["--uavs", "0-3"], "--uavs '0-3': UAV 0 is not in the scenario's 1..6"),
+                         (["--uavs", "1-3,2"], "--uavs '1-3,2': UAV 2 is given twice"),
+                         (["--uavs", "3-1"], "--uavs '3-1': a range must go up"),
+                         (["--uavs", "1,x"], "--uavs 'x': 'x' is not a UAV id"),
+                         (["--uav", "1", "--uavs", "2"], "excludes"),
+                         ([], "--uav N or --uavs LIST is required")]:
+        code, out = run(["hfc_agent", "--config", PAPER, "--domain", "133"] + args, timeout=30)
+        no_abort(code, out, "hfc_agent " + " ".join(args))
+        check(code == 2 and needle in out, "hfc_agent %s: exit %s\n%s" % (" ".join(args), code, out[-1500:]))
+    for value in ["0", "-1", "x"]:
+        code, out = run(["hfc_launch", "--config", PAPER, "--agents-per-process", value, "--print-config"])
+        no_abort(code, out, "hfc_launch --agents-per-process " + value)
+        check(code == 2 and "--agents-per-process" in out, "--agents-per-process %s: exit %s\n%s" % (value, code, out))
+
+
 # --- 3. --out equal to the config's directory overwrote a config named config.yaml. --------------------
 def out_holds_the_config(tmp):
     d = os.path.join(tmp, "cfgdir")
@@ -348,7 +365,7 @@ def fuzz(tmp):
 
 
 CASES = [non_scalar_keys, duplicate_keys, not_regular_files, absurd_sizes, command_line_numbers,
-         launch_forwards_exactly, rt_priority, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
+         launch_forwards_exactly, rt_priority, agent_lists, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
 
 
 def main():
@@ -357,7 +374,7 @@ def main():
     for case in CASES:
         if wanted and case.__name__ not in wanted:
             continue
-        if WITHOUT_DDS and case in (launch_forwards_exactly, rt_priority):
+        if WITHOUT_DDS and case in (launch_forwards_exactly, rt_priority, agent_lists):
             print("skip %s (no DDS programs in this build)" % case.__name__)
             continue
         tmp = tempfile.mkdtemp(prefix="hfc_bad_input_")
