@@ -8,6 +8,7 @@ For the paper scenario (6 UAVs, 1 ms step) it measures, in one run on this machi
   bare + edge exchange  the same, the agents also exchanging a token per graph edge and step
   lockstep, no monitor  hfc_launch --no-monitor: plant + 6 agent processes running the controllers
   lockstep + monitor    hfc_launch with the monitor recording every step
+  in containers of K    the same with K agents per process (--containers K,...: hfc_agent --uavs)
 and prints steps/s, the real-time factor, the per-step round trip p50/p99, each mode's ratio to
 in-process, and lockstep as a fraction of the bare round trip (BEST_EFFORT) of the same transport.
 """
@@ -49,13 +50,15 @@ def bare(bin_dir, transport, steps, domain, exchange=False, qos="best_effort"):
         return json.load(open(stats))
 
 
-def lockstep(bin_dir, transport, duration, domain, monitor):
+def lockstep(bin_dir, transport, duration, domain, monitor, per_process=1):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         stats = os.path.join(tmp, "stats.json")
         args = [os.path.join(bin_dir, "hfc_launch"), "--config", PAPER, "--domain", str(domain), "--transport", transport,
                 "--duration", str(duration), "--stats", stats, "--out", os.path.join(tmp, "run"), "--quiet"]
         if not monitor:
             args.append("--no-monitor")
+        if per_process > 1:
+            args += ["--agents-per-process", str(per_process)]
         procs.start("launch", args, tmp)
         codes = procs.wait_all(900)
         if codes["launch"] != 0:
@@ -69,6 +72,9 @@ def main():
     ap.add_argument("--bin", default=os.path.join(SOURCE, "build", "bin"))
     ap.add_argument("--domain", type=int, default=150)
     ap.add_argument("--rounds", type=int, default=3, help="interleaved rounds; the median of each mode is printed")
+    ap.add_argument("--containers", default="",
+                    help="comma-separated agents per process (e.g. 2,3,6): also lockstep + monitor with agent "
+                         "containers of that size (hfc_launch --agents-per-process)")
     a = ap.parse_args()
     harness.private_shm()
     steps = int(round(a.duration / 0.001))
@@ -80,6 +86,9 @@ def main():
         modes.append(("bare + edge exchange", t, lambda t=t, d=d: bare(a.bin, t, steps, d + 1, exchange=True)))
         modes.append(("lockstep, no monitor", t, lambda t=t, d=d: lockstep(a.bin, t, a.duration, d + 2, False)))
         modes.append(("lockstep + monitor", t, lambda t=t, d=d: lockstep(a.bin, t, a.duration, d + 3, True)))
+        for k in [int(x) for x in a.containers.split(",") if x.strip()]:
+            modes.append(("  in containers of %d" % k, t,
+                          lambda t=t, d=d, k=k: lockstep(a.bin, t, a.duration, d + 5, True, per_process=k)))
     results = {(name, t): [] for name, t, _ in modes}
     for r in range(a.rounds):  # interleaved, so that slow phases of a noisy machine hit every mode
         for name, t, fn in modes:
@@ -96,7 +105,7 @@ def main():
     print("%-24s %-5s %9s %7s %8s %8s %11s %8s %9s" % ("mode", "xport", "steps/s", "x real", "p50 us", "p99 us",
                                                      "vs in-proc", "vs bare", "vs edges"))
     for name, t, r in rows:
-        lock = name.startswith("lockstep")
+        lock = name.startswith(("lockstep", "  in containers"))
         vs_bare = "%.2f" % (r["steps_per_s"] / bare_rate[t]) if t in bare_rate and name != "bare round trip" else "-"
         vs_edge = "%.2f" % (r["steps_per_s"] / edge_rate[t]) if t in edge_rate and lock else "-"
         print("%-24s %-5s %9.0f %7.2f %8.0f %8.0f %11.4f %8s %9s" % (name, t, r["steps_per_s"], r["real_time_factor"],

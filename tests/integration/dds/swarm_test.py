@@ -476,8 +476,11 @@ def monitor_pause(bin_dir, domain):
     names them in summary.json (missing_steps, dds.gaps), exits 0, and every row it recorded equals
     hfc_sim's.  Before, it waited for the missed steps until "no new step for 30 s" (exit 4).  The flight
     must outlast the stop: 30 s of it took 8.4 s of wall time on 2026-12-21, so the swarm finished while the
-    monitor was stopped (then nobody is left to match it again, and it exits 4); 60 s take 15-25 s."""
-    duration = 60
+    monitor was stopped (then nobody is left to match it again, and it exits 4).  60 s took 15-58 s and
+    failed 1 round of 10, on a machine also running deadlocking agent containers: the monitor recorded
+    nothing after the resume and exited 4 once the swarm, unmatched from it and so faster, had finished
+    (docs/faults.md).  120 s leave the rebuilt monitor about 25 s of wall time to match again."""
+    duration = 120
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
                               "--out", os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
