@@ -479,8 +479,9 @@ def monitor_pause(bin_dir, domain):
     monitor was stopped (then nobody is left to match it again, and it exits 4).  60 s took 15-58 s and
     failed 1 round of 10, on a machine also running deadlocking agent containers: the monitor recorded
     nothing after the resume and exited 4 once the swarm, unmatched from it and so faster, had finished
-    (docs/faults.md).  120 s leave the rebuilt monitor about 25 s of wall time to match again."""
-    duration = 120
+    (docs/faults.md).  120 s leave the rebuilt monitor about 25 s of wall time to match again.  The
+    ThreadSanitizer tier, whose swarm is several times slower, flies HFC_MONITOR_PAUSE_DURATION=60."""
+    duration = int(os.environ.get("HFC_MONITOR_PAUSE_DURATION", "120"))
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
                               "--out", os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
