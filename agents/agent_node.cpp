@@ -21,6 +21,7 @@
 #include "common/dds/take.hpp"
 #include "common/dds/topic_names.hpp"
 #include "common/dds/write.hpp"
+#include "common/end_of_run.hpp"
 #include "idl/hfcPubSubTypes.h"
 
 namespace hfc::agents {
@@ -31,7 +32,6 @@ namespace {
 
 constexpr Seconds kMaxWait = 0.01;  ///< the main thread polls at least this often (its timers are the machine's wake_at)
 constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live console lags this at most
-constexpr Seconds kAckWait = 10.0;            ///< at the end: the monitor acknowledges the last batch
 
 }  // namespace
 
@@ -242,16 +242,12 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   }
 
   int finish(int code) {
-    if (code == kExitOk) {
-      // Reliable delivery needs the writers alive until their samples are acknowledged.
-      if (diag_writer && diag_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(kAckWait)) !=
-                             ReturnCode_t::RETCODE_OK)
-        logger_->warn("diagnostics not acknowledged by the monitor within {:.0f} s", kAckWait);
-      app::Heartbeat::instance().phase(app::Heartbeat::Phase::kDone);
-    } else {
-      app::Heartbeat::instance().phase(app::Heartbeat::Phase::kFailed);
-    }
-    status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    const EndOfRunWaits waits = end_of_run_waits(NodeRole::kAgent, code == kExitOk);
+    if (diag_writer && waits.records > 0.0 &&
+        diag_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(waits.records)) != ReturnCode_t::RETCODE_OK)
+      logger_->warn("diagnostics not acknowledged by the monitor within {:.0f} s", waits.records);
+    app::Heartbeat::instance().phase(code == kExitOk ? app::Heartbeat::Phase::kDone : app::Heartbeat::Phase::kFailed);
+    status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(waits.status));
     return code;
   }
 

@@ -22,6 +22,7 @@
 
 #include "app/process_main.hpp"
 #include "app/realtime_scheduling.hpp"
+#include "common/end_of_run.hpp"
 #include "common/uav_list.hpp"
 #include "monitor/run_directory.hpp"
 #include "launch/child_process.hpp"
@@ -276,11 +277,11 @@ int main(int argc, char** argv) {
       // If the plant failed, the others cannot finish: stop them after a grace time, long enough for the
       // monitor to record the steps up to the failure and end on its own (StepAssembler: 4 s after the
       // plant's FAILED status; a diverged run then says so in summary.json).
-      if (plant_failed_at && !stopping_since && Clock::now() - *plant_failed_at > std::chrono::seconds(8)) {
+      if (plant_failed_at && !stopping_since && Clock::now() - *plant_failed_at > std::chrono::duration<double>(hfc::kFailedRunGrace)) {
         stopping_since = Clock::now();
         for (auto& c : children) c->signal(SIGTERM);
       }
-      if (stopping_since && Clock::now() - *stopping_since > std::chrono::seconds(5)) {
+      if (stopping_since && Clock::now() - *stopping_since > std::chrono::duration<double>(hfc::kStopGrace)) {
         for (auto& c : children)
           if (c->running()) {
             log->warn("{} (pid {}) did not stop; killing it", c->name(), c->pid());

@@ -15,6 +15,7 @@
 #include "common/dds/take.hpp"
 #include "common/dds/topic_names.hpp"
 #include "idl/hfcPubSubTypes.h"
+#include "monitor/console_pacer.hpp"
 #include "monitor/console_view.hpp"
 #include "monitor/run_recorder.hpp"
 #include "monitor/step_assembler.hpp"
@@ -27,7 +28,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace {
 
 constexpr Seconds kTrendPeriod = 0.5;  ///< [s] of flight per trend sample on the console
-constexpr Seconds kRateWindow = 1.0;   ///< steps/s over the last second, not over one redraw
 constexpr Seconds kTuiRedraw = 0.25;   ///< the full-screen view redraws 4 times a second
 
 ControllerSide controller_side(const msg::AgentDiagnostics& d) {
@@ -216,9 +216,8 @@ struct MonitorNode::Impl {
     StepAssembler assembler({n, total, s.dds.step_timeout, s.dds.ready_timeout, s.dds.rebuild_after, participant->lease()},
                             dds::monotonic_now());
     std::optional<Seconds> first;
-    Seconds last_print = dds::monotonic_now(), rate_mark = last_print;
-    std::uint64_t rate_steps = 0;
-    double rate = 0.0, last_t = 0.0;
+    ConsolePacer pacer({redraw, 1.0}, dds::monotonic_now());
+    double last_t = 0.0;
     StackedNorms last;
     int code = kExitOk;
     std::string failure;
@@ -256,15 +255,7 @@ struct MonitorNode::Impl {
         log->warn("recorded {} step(s) without the diagnostics of some agent, which never arrived (an agent cut off "
                   "and rebuilt?); its controller fields keep their last values (summary.json: "
                   "dds.steps_without_diagnostics)", r.partial);
-      if (view && now - last_print > redraw) {
-        if (now - rate_mark > kRateWindow) {
-          rate = static_cast<double>(assembler.recorded() - rate_steps) / (now - rate_mark);
-          rate_mark = now;
-          rate_steps = assembler.recorded();
-        }
-        last_print = now;
-        view->draw(snapshot(last_t, last, rate));
-      }
+      if (view && pacer.due(now, assembler.recorded())) view->draw(snapshot(last_t, last, pacer.rate()));
       if (r.outcome == StepAssembler::Outcome::kDone) {
         code = r.exit_code;
         failure = r.failure;
@@ -277,7 +268,7 @@ struct MonitorNode::Impl {
       }
       waker.wait_until(r.wake_at);
     }
-    if (view && assembler.recorded() > 0) view->draw(snapshot(last_t, last, rate));
+    if (view && assembler.recorded() > 0) view->draw(snapshot(last_t, last, pacer.rate()));
     view.reset();  // leaves the full-screen view before the summary line
     const double wall = first ? dds::monotonic_now() - *first : 0.0;
     RunEnd end{wall,

@@ -21,6 +21,7 @@
 #include "common/dds/take.hpp"
 #include "common/dds/topic_names.hpp"
 #include "common/dds/write.hpp"
+#include "common/end_of_run.hpp"
 #include "idl/hfcPubSubTypes.h"
 #include "plant/plant_lockstep.hpp"
 
@@ -266,10 +267,12 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
                                         {"repairs", machine->repairs()},      {"transport", s.dds.transport}};
       std::ofstream(opt.stats_file) << j.dump() << "\n";
     }
-    if (telemetry_writer &&
-        telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(10, 0)) != ReturnCode_t::RETCODE_OK)
-      logger_->warn("telemetry not acknowledged by the monitor within 10 s");
-    status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
+    const EndOfRunWaits waits = end_of_run_waits(NodeRole::kPlant, code == kExitOk);
+    if (telemetry_writer && waits.records > 0.0 &&
+        telemetry_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(waits.records)) !=
+            ReturnCode_t::RETCODE_OK)
+      logger_->warn("telemetry not acknowledged by the monitor within {:.0f} s", waits.records);
+    status_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(waits.status));
     return code;
   }
 

@@ -1,34 +1,29 @@
 #pragma once
-// Writes a sample, retrying when DataWriter::write returns false.
-//
-// Measured here with Fast DDS 2.9.1 under load (8 processes on 2 cores): about one write in 50,000
-// returns false at once, with nothing logged, and the next attempt succeeds.  In lockstep a dropped
-// write is a lost step, so every hfc writer goes through this.
+// Writes a sample through the retry rule of common/write_retry.hpp, logging what it did.
 #include <chrono>
-#include <string>
 #include <thread>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <spdlog/logger.h>
 
+#include "common/dds/node_loop.hpp"
+#include "common/write_retry.hpp"
+
 namespace hfc::dds {
 
 template <typename Sample>
-bool write(eprosima::fastdds::dds::DataWriter* writer, Sample& sample, spdlog::logger& log, int attempts = 20) {
-  const auto start = std::chrono::steady_clock::now();
-  for (int attempt = 1; attempt <= attempts; ++attempt) {
-    if (writer->write(&sample)) {
-      if (attempt > 1) log.debug("{}: written at attempt {}", writer->get_topic()->get_name(), attempt);
-      // A RELIABLE writer blocks while its history is full of unacknowledged samples (KEEP_ALL): say so,
-      // since in lockstep a blocked writer stalls every process that waits for this one.
-      const double blocked = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      if (blocked > 0.2) log.warn("{}: the write blocked for {:.2f} s", writer->get_topic()->get_name(), blocked);
-      return true;
-    }
-    if (attempt > 2) std::this_thread::sleep_for(std::chrono::microseconds(100 << std::min(attempt, 10)));
+bool write(eprosima::fastdds::dds::DataWriter* writer, Sample& sample, spdlog::logger& log, const WriteRetry& rule = {}) {
+  const WriteOutcome o = write_with_retry([&] { return writer->write(&sample); },
+                                          [](Seconds s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); },
+                                          monotonic_now, rule);
+  const std::string& topic = writer->get_topic()->get_name();
+  if (!o.written) {
+    log.error("{}: DDS write failed {} times in {:.2f} s; sample lost", topic, o.attempts, o.elapsed);
+    return false;
   }
-  log.error("{}: DDS write failed {} times; sample lost", writer->get_topic()->get_name(), attempts);
-  return false;
+  if (o.attempts > 1) log.debug("{}: written at attempt {}", topic, o.attempts);
+  if (o.blocked) log.warn("{}: the write blocked for {:.2f} s", topic, o.elapsed);
+  return true;
 }
 
 }  // namespace hfc::dds
