@@ -256,13 +256,14 @@ YAML::Node load_with_bases(const std::string& yaml_text, const std::string& sour
     for (const auto& m : keys.messages()) problems.add_formatted(m);
   }
   // A relative dds.profiles is relative to the file that says it, whichever file extends it.
-  if (root.IsMap() && root["dds"] && root["dds"].IsMap() && root["dds"]["profiles"] &&
-      root["dds"]["profiles"].IsScalar()) {
-    const std::filesystem::path p(root["dds"]["profiles"].Scalar());
-    if (p.is_relative())
-      root["dds"]["profiles"] =
-          std::filesystem::absolute(std::filesystem::path(source).parent_path() / p).lexically_normal().string();
-  }
+  for (const char* key : {"profiles", "security"})
+    if (root.IsMap() && root["dds"] && root["dds"].IsMap() && root["dds"][key] && root["dds"][key].IsScalar() &&
+        !root["dds"][key].Scalar().empty()) {
+      const std::filesystem::path p(root["dds"][key].Scalar());
+      if (p.is_relative())
+        root["dds"][key] =
+            std::filesystem::absolute(std::filesystem::path(source).parent_path() / p).lexically_normal().string();
+    }
   if (!root.IsMap() || !root["extends"]) return root;
   const YAML::Node ext = root["extends"];
   if (!ext.IsScalar() || ext.Scalar().empty()) throw ConfigError({source + ":extends: must be a file name"});
@@ -471,6 +472,9 @@ Scenario parse_tree(const std::string& yaml_text, const std::string& source, con
                                 "for a dead agent, and its neighbours for it");
     d.read("address", s.dds.address);
     d.read("discovery_server", s.dds.discovery_server);
+    d.read("security", s.dds.security);
+    if (!s.dds.security.empty() && std::filesystem::path(s.dds.security).is_relative())
+      s.dds.security = (std::filesystem::path(source).parent_path() / s.dds.security).lexically_normal().string();
     if (!s.dds.discovery_server.empty()) {
       try {
         parse_discovery_servers(s.dds.discovery_server);

@@ -28,3 +28,7 @@ hfc_program(hfc_scenario_program)
 # hfc_sweep: hfc_sim over a grid of --set values and seeds (Debian's python3-matplotlib).
 configure_file(hfc_sweep.py ${PROJECT_BINARY_DIR}/bin/hfc_sweep @ONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
+# hfc_credentials: DDS Security credentials for a scenario's swarm (Debian's openssl and python3-yaml).
+configure_file(hfc_credentials.py ${PROJECT_BINARY_DIR}/bin/hfc_credentials COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

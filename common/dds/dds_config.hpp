@@ -31,6 +31,11 @@ struct DdsConfig {
   /// position being the server id (Fast DDS's ROS_DISCOVERY_SERVER convention; env ROS_DISCOVERY_SERVER
   /// overrides).  Empty: simple discovery over unicast initial peers.
   std::string discovery_server;
+  /// DDS Security: the swarm's credentials directory (hfc_credentials writes it), absolute (resolved
+  /// against the config file); each participant uses DIR/ca.pem, DIR/governance.p7s and its own
+  /// DIR/<participant>/{cert.pem,key.pem,permissions.p7s}.  Empty: no security.  Env HFC_DDS_SECURITY
+  /// overrides.  A participant whose credentials are missing or refused does not start.
+  std::string security;
 };
 
 }  // namespace hfc

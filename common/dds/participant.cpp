@@ -5,9 +5,13 @@
 #include <net/if.h>
 #include <netinet/in.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -57,6 +61,46 @@ std::string env_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return v && *v ? std::string(v) : fallback;
 }
+
+/// The credential files of participant `name` in `dir` (tools/hfc_credentials.py's layout), each checked
+/// to be a readable file; throws naming the file and the reason.
+struct Credentials {
+  std::string ca, governance, cert, key, permissions;
+};
+Credentials credentials(const std::string& dir, const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path d(dir), own = fs::path(dir) / name;
+  Credentials c{(d / "ca.pem").string(), (d / "governance.p7s").string(), (own / "cert.pem").string(),
+                (own / "key.pem").string(), (own / "permissions.p7s").string()};
+  for (const std::string* f : {&c.ca, &c.governance, &c.cert, &c.key, &c.permissions}) {
+    std::error_code ec;
+    if (!fs::is_regular_file(*f, ec))
+      throw std::runtime_error("DDS Security (dds.security / HFC_DDS_SECURITY = " + dir + "): " + *f +
+                               (fs::exists(*f, ec) ? ": not a regular file" : ": no such file") +
+                               " (hfc_credentials makes a swarm's credentials)");
+    std::ifstream in(*f);
+    if (!in || in.peek() == std::ifstream::traits_type::eof())
+      throw std::runtime_error("DDS Security (dds.security / HFC_DDS_SECURITY = " + dir + "): " + *f + ": " +
+                               (in ? "empty" : std::strerror(errno)));
+  }
+  return c;
+}
+
+/// Turns on DDS Security's builtin plugins for `qos` with participant `name`'s credentials.
+void enable_security(fdds::DomainParticipantQos& qos, const Credentials& c) {
+  auto& p = qos.properties().properties();
+  const auto uri = [](const std::string& f) { return "file://" + std::filesystem::absolute(f).string(); };
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(c.ca));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(c.cert));
+  p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(c.key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(c.ca));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(c.governance));
+  p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(c.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 
 /// A unicast IPv4 address this process may bind to: not multicast, not "any".
 bool unicast_ipv4(const std::string& a) {
@@ -257,10 +301,25 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
   }
   const auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
   lease_ = static_cast<double>(lease.seconds) + 1e-9 * static_cast<double>(lease.nanosec);
+  const std::string security = env_or("HFC_DDS_SECURITY", cfg.security);
+  if (!security.empty()) {
+    enable_security(qos, credentials(security, name));
+  }
   participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(cfg.domain), qos);
+  if (!participant_ && !security.empty()) {
+    // Fast DDS 2.9.1 gives the reason only to a security logging plugin, which its Debian build does not
+    // write: name the checks that find it.
+    const std::string own = security + "/" + name;
+    throw std::runtime_error("DDS Security refused participant '" + name + "' with the credentials in " + own +
+                             ": a certificate expired or not signed by " + security + "/ca.pem, a document whose "
+                             "signature fails, or permissions that do not grant '" + name + "' this domain (check: "
+                             "openssl verify -CAfile " + security + "/ca.pem " + own + "/cert.pem; openssl smime "
+                             "-verify -CAfile " + security + "/ca.pem -in " + own + "/permissions.p7s)");
+  }
   if (!participant_)
     throw std::runtime_error("cannot create the DDS participant '" + name + "' (profile " + profile_ + ", domain " +
                              std::to_string(cfg.domain) + ")");
+  secure_ = !security.empty();
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create the DDS publisher/subscriber");
@@ -290,6 +349,9 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
 fdds::DataWriter* Participant::make_writer(const std::string& topic_name, const std::string& type,
                                            const std::string& profile, fdds::DataWriterListener* listener) {
   fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic(topic_name, type), profile, listener);
+  if (!w && secure_)
+    throw std::runtime_error("cannot create a DDS writer on " + topic_name + ": DDS Security's permissions of this "
+                             "participant do not allow it to publish there");
   if (!w) throw std::runtime_error("cannot create a DDS writer on " + topic_name + " with profile " + profile);
   return w;
 }
@@ -297,6 +359,9 @@ fdds::DataWriter* Participant::make_writer(const std::string& topic_name, const 
 fdds::DataReader* Participant::make_reader(const std::string& topic_name, const std::string& type,
                                            const std::string& profile, fdds::DataReaderListener* listener) {
   fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic(topic_name, type), profile, listener);
+  if (!r && secure_)
+    throw std::runtime_error("cannot create a DDS reader on " + topic_name + ": DDS Security's permissions of this "
+                             "participant do not allow it to subscribe there");
   if (!r) throw std::runtime_error("cannot create a DDS reader on " + topic_name + " with profile " + profile);
   return r;
 }

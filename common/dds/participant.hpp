@@ -89,6 +89,8 @@ class Participant {
 
   fdds::DomainParticipant* get() const { return participant_; }
   const std::string& profile() const { return profile_; }
+  /// Whether DDS Security is on for this participant.
+  bool secure() const { return secure_; }
   /// The participant lease [s]: a peer silent this long (stopped, or cut off) is dropped by the others.
   double lease() const { return lease_; }
 
@@ -100,6 +102,7 @@ class Participant {
                                 fdds::DataReaderListener* listener);
 
   std::string profile_;
+  bool secure_ = false;  ///< DDS Security on (dds.security / HFC_DDS_SECURITY)
   double lease_ = 0.0;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
