@@ -38,4 +38,9 @@ struct DdsConfig {
   std::string security;
 };
 
+/// Why dds.security refuses transport shm (docs/security.md).
+inline constexpr const char* kSecurityNeedsUdp =
+    "needs dds.transport udp: over shared memory, Fast DDS 2.9.1 left 1 to 3 of the 6 agents unauthenticated "
+    "with some peer for 30 s in each of 3 runs here, while UDP loopback matched every pair";
+
 }  // namespace hfc

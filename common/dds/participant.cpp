@@ -303,6 +303,7 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
   lease_ = static_cast<double>(lease.seconds) + 1e-9 * static_cast<double>(lease.nanosec);
   const std::string security = env_or("HFC_DDS_SECURITY", cfg.security);
   if (!security.empty()) {
+    if (cfg.transport != "udp") throw std::runtime_error(std::string("DDS Security (HFC_DDS_SECURITY) ") + kSecurityNeedsUdp);
     enable_security(qos, credentials(security, name));
   }
   participant_ = factory()->create_participant(static_cast<fdds::DomainId_t>(cfg.domain), qos);

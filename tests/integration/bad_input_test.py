@@ -175,6 +175,21 @@ def launch_forwards_exactly(tmp):
           "hfc_launch --rate-factor 1e-7: exit %s\n%s" % (code, out[-2000:]))
 
 
+# --- 12b. DDS Security: refused over shared memory (Fast DDS 2.9.1 left pairs unauthenticated there), and a
+#     participant without its credentials exits naming the missing file, never starting insecure. ----------
+def security(tmp):
+    expect_refused(["hfc_sim", "--config", PAPER, "--set", "dds.security=" + tmp, "--print-config"],
+                   "dds.security): needs dds.transport udp", "hfc_sim dds.security over shm")
+    for prog in built([["hfc_plant"], ["hfc_agent", "--uav", "4"], ["hfc_monitor", "--out", os.path.join(tmp, "m")]]):
+        p = subprocess.run([os.path.join(BIN, prog[0])] + prog[1:] + ["--config", PAPER, "--transport", "udp", "--set",
+                           "dds.security=" + os.path.join(tmp, "nowhere"), "--domain", "133"],
+                           capture_output=True, text=True, timeout=60)
+        out = p.stdout + p.stderr
+        no_abort(p.returncode, out, prog[0])
+        check(p.returncode == 1 and "nowhere/ca.pem: no such file" in out and "hfc_credentials" in out,
+              "%s without credentials: exit %s\n%s" % (prog[0], p.returncode, out[-800:]))
+
+
 # --- 12. Real-time scheduling: out of range is a configuration error; not permitted, a refusal with the
 #     reason before anything starts, never a silent run at normal scheduling. -----------------------------
 def rt_priority(tmp):
@@ -365,7 +380,7 @@ def fuzz(tmp):
 
 
 CASES = [non_scalar_keys, duplicate_keys, not_regular_files, absurd_sizes, command_line_numbers,
-         launch_forwards_exactly, rt_priority, agent_lists, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
+         launch_forwards_exactly, rt_priority, security, agent_lists, out_holds_the_config, reused_run_directory, interrupted_run, full_disk, fuzz]
 
 
 def main():
@@ -374,7 +389,7 @@ def main():
     for case in CASES:
         if wanted and case.__name__ not in wanted:
             continue
-        if WITHOUT_DDS and case in (launch_forwards_exactly, rt_priority, agent_lists):
+        if WITHOUT_DDS and case in (launch_forwards_exactly, rt_priority, security, agent_lists):
             print("skip %s (no DDS programs in this build)" % case.__name__)
             continue
         tmp = tempfile.mkdtemp(prefix="hfc_bad_input_")

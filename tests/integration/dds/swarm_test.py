@@ -18,6 +18,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   manual_agent       --only plant,monitor plus agents started by hand, as a user would
   tui                the full-screen console under tmux (80x24, then 120x40): the real screen content
   line_view          without a TTY the monitor prints plain lines, no escape sequences
+  secure             DDS Security: a secure UDP flight equals hfc_sim; strangers see nothing; bad credentials
+                     are refused at start
 """
 import json
 import os
@@ -564,10 +566,109 @@ def diverged(bin_dir, domain):
               "ended %.1f s after the launch" % (s_dds["steps"], s_dds["divergence"], rows, worst, wall))
 
 
+def secure(bin_dir, domain):
+    """DDS Security (docs/security.md): hfc_credentials makes a swarm's credentials; a secure flight on UDP
+    equals hfc_sim; a participant without credentials on the same domain sees no hfc topic and receives
+    nothing, while one holding credentials sees them all; an agent with another CA's certificate, with
+    another agent's identity, or with permissions it edited, or without credentials, is refused at start."""
+    import shutil
+    import stat
+    tool, topic, agent = (os.path.join(bin_dir, b) for b in ("hfc_credentials", "hfc_topic", "hfc_agent"))
+    duration = os.environ.get("HFC_EQUALITY_DURATION", "20")
+    with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        cred = os.path.join(tmp, "cred")
+        made = subprocess.run([tool, "--config", PAPER, "--out", cred], capture_output=True, text=True)
+        check(made.returncode == 0, "hfc_credentials: %s" % made.stderr)
+        again = subprocess.run([tool, "--config", PAPER, "--out", cred], capture_output=True, text=True)
+        check(again.returncode == 2 and "refusing to overwrite" in again.stderr, "second hfc_credentials: %d %s" % (
+            again.returncode, again.stderr))
+        names = ["plant", "monitor"] + ["agent-%d" % i for i in range(1, 7)]
+        for key in [os.path.join(cred, "ca.key")] + [os.path.join(cred, n, "key.pem") for n in names]:
+            mode = stat.S_IMODE(os.stat(key).st_mode)
+            check(mode == 0o600, "%s has mode %o" % (key, mode))
+        # The paper's ring: agent 3 writes its own virtual error and reads only UAV 2's (row 3 of graph.adjacency).
+        perms = open(os.path.join(cred, "agent-3", "permissions.xml")).read()
+        pub, sub = perms.split("<subscribe>")
+        check(re.findall(r"virtual_error/uav(\d+)", pub) == ["3"] and re.findall(r"virtual_error/uav(\d+)", sub) == ["2"],
+              "agent-3's virtual-error grants: %s" % perms)
+        check(re.findall(r"command/uav(\d+)", pub) == ["3"] and "command" not in sub, "agent-3's command grants")
+
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", duration, "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        secure_set = ["--set", "dds.security=" + cred]
+        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", duration, "--transport", "udp", "--out",
+                                             os.path.join(tmp, "dds"), "--quiet"] + secure_set)
+        # An observer with credentials (the monitor's identity) waits until the swarm flies, and sees its topics.
+        shutil.copytree(os.path.join(cred, "monitor"), os.path.join(cred, "hfc_topic"))
+        base = [topic, "--config", PAPER, "--domain", str(domain), "--transport", "udp"]
+        seen = subprocess.run(base + secure_set + ["echo", "hfc/plant/status", "--once", "--timeout", "60"],
+                              capture_output=True, text=True, timeout=120)
+        check(seen.returncode == 0 and "phase=PLANT_" in seen.stdout, "a participant with credentials heard no plant "
+              "status: %d %s" % (seen.returncode, seen.stderr[-500:]))
+        listed = subprocess.run(base + secure_set + ["list", "--duration", "3"], capture_output=True, text=True,
+                                timeout=60)
+        check("hfc/plant/telemetry" in listed.stdout and "hfc/virtual_error/uav6" in listed.stdout,
+              "with credentials: %s" % listed.stdout)
+        # A stranger: it sees that participants exist (their announcements are not protected), but no topic of
+        # theirs, and receives nothing.
+        stranger = subprocess.run(base + ["list", "--duration", "3"], capture_output=True, text=True, timeout=60)
+        check(re.search(r"^0 topics, [1-9][0-9]* other participants", stranger.stdout, re.M),
+              "a participant without credentials listed: %s" % stranger.stdout)
+        heard = subprocess.run(base + ["echo", "hfc/plant/telemetry", "--once", "--timeout", "3"], capture_output=True,
+                               text=True, timeout=60)
+        check(heard.returncode == 4, "a participant without credentials: exit %d, %s" % (heard.returncode,
+                                                                                      heard.stdout[:300]))
+        codes = procs.wait_all(900)
+        check(codes["launch"] == 0, "hfc_launch exited %s:\n%s" % (codes, harness.tail(os.path.join(tmp, "launch.log"))))
+        worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), os.path.join(tmp, "dds"))
+
+        # Refusals at start: agent 3 alone, against the same domain with nobody else on it.
+        def start_agent(cred_dir):
+            r = subprocess.run([agent, "--config", PAPER, "--uav", "3", "--domain", str(domain), "--transport", "udp",
+                                "--set", "dds.security=" + cred_dir, "--set", "dds.ready_timeout=2"],
+                               capture_output=True, text=True, timeout=60)
+            return r.returncode, r.stdout + r.stderr
+
+        def variant(name, agent3_from, edit=None):
+            d = os.path.join(tmp, name)
+            os.mkdir(d)
+            for f in ("ca.pem", "governance.p7s"):
+                shutil.copy(os.path.join(cred, f), d)
+            if agent3_from:
+                shutil.copytree(agent3_from, os.path.join(d, "agent-3"))
+            if edit:
+                p = os.path.join(d, "agent-3", "permissions.p7s")
+                text = open(p).read()
+                check(edit[0] in text, "%s not in %s" % (edit[0], p))
+                open(p, "w").write(text.replace(edit[0], edit[1]))
+            return d
+
+        code, out = start_agent(cred)
+        check(code == 4 and "not ready after 2 s" in out, "agent 3 with its own credentials: %d %s" % (code, out[-600:]))
+        other = os.path.join(tmp, "other")
+        made = subprocess.run([tool, "--config", PAPER, "--out", other], capture_output=True, text=True)
+        check(made.returncode == 0, "hfc_credentials (another CA): %s" % made.stderr)
+        refused = {
+            "another CA": (variant("foreign", os.path.join(other, "agent-3")), "DDS Security refused participant 'agent-3'"),
+            "agent 4's identity": (variant("borrowed", os.path.join(cred, "agent-4")),
+                                   "permissions of this participant do not allow"),
+            "edited permissions": (variant("edited", os.path.join(cred, "agent-3"),
+                                           ("<topic>hfc/command/uav3</topic>", "<topic>hfc/command/uav*</topic>")),
+                                   "DDS Security refused participant 'agent-3'"),
+            "no credentials": (variant("missing", None), "agent-3/cert.pem: no such file"),
+        }
+        for what, (d, expected) in refused.items():
+            code, out = start_agent(d)
+            check(code == 1 and expected in out, "agent 3 with %s: exit %d, %s" % (what, code, out[-800:]))
+        print("secure UDP flight: %d rows equal to hfc_sim (max relative difference %.3g); a stranger listed 0 topics "
+              "and heard nothing; refused at start: %s" % (rows, worst, ", ".join(refused)))
+
+
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
          "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause,
-         "plant_pause": plant_pause, "diverged": diverged}
+         "plant_pause": plant_pause, "diverged": diverged, "secure": secure}
 
 if __name__ == "__main__":
     harness.private_shm()
