@@ -5,8 +5,8 @@ Usage: hfc_credentials --config SCENARIO.yaml --out DIR [--force] [--days N] [--
 
 Writes, with Debian's openssl:
   DIR/ca.pem, DIR/ca.key         one CA, both the identity and the permissions CA (ECDSA P-256);
-  DIR/governance.xml, .p7s       join access control on, RTPS and discovery protected, every hfc topic
-                                 access-controlled, its data signed or encrypted (--protection);
+  DIR/governance.xml, .p7s       join access control on, discovery and liveliness encrypted, every RTPS
+                                 message signed or encrypted (--protection), every hfc topic access-controlled;
   DIR/<name>/cert.pem, key.pem   one identity per participant: plant, monitor, agent-1 .. agent-N;
   DIR/<name>/permissions.xml, .p7s
                                  what that participant may publish and subscribe, from the scenario's
@@ -71,6 +71,11 @@ def roles(n, adjacency):
 
 
 def governance_xml(protection):
+    """Every RTPS message between the swarm's participants is signed (or encrypted as well), which covers
+    every hfc topic at once.  Per-topic protection on top of it cost more and added nothing (bench/
+    security_bench.py: with the paper's 6 UAVs on UDP, message-level signing alone ran at 1,426-1,498 steps/s,
+    submessage signing alone at 1,185-1,206, both at 1,038-1,092); Fast DDS 2.9.1's payload protection
+    failed to decode every BEST_EFFORT lockstep sample here ("Error decoding encoded payload")."""
     kind = {"sign": "SIGN", "encrypt": "ENCRYPT"}[protection]
     return """<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
@@ -82,7 +87,7 @@ def governance_xml(protection):
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>SIGN</rtps_protection_kind>
+      <rtps_protection_kind>%s</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>hfc/*</topic_expression>
@@ -90,7 +95,7 @@ def governance_xml(protection):
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>%s</metadata_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
           <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
@@ -137,8 +142,8 @@ def main():
     ap.add_argument("--out", required=True, help="credentials directory (dds.security / HFC_DDS_SECURITY)")
     ap.add_argument("--force", action="store_true", help="replace an existing --out")
     ap.add_argument("--days", type=int, default=365, help="validity of every certificate and permission")
-    ap.add_argument("--protection", choices=["sign", "encrypt"], default="sign",
-                    help="hfc topics' data and metadata: signed, or encrypted as well")
+    ap.add_argument("--protection", choices=["sign", "encrypt"], default="encrypt",
+                    help="every RTPS message of the swarm: signed, or encrypted as well (the default: 3.5 %% slower than signed, docs/security.md)")
     a = ap.parse_args()
     if a.days < 1:
         fail("--days: must be at least 1, got %d" % a.days)
