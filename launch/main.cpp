@@ -134,6 +134,34 @@ int main(int argc, char** argv) {
       log->error("{}", why);
       return hfc::app::kFailure;
     }
+    // DDS Security: every child's credentials are there before any child starts (each child checks them
+    // again, and Fast DDS verifies them); a child without its own would fail alone, the others waiting for it.
+    const char* env_security = std::getenv("HFC_DDS_SECURITY");
+    const std::string security = env_security && *env_security ? env_security : scenario->dds.security;
+    if (!security.empty()) {
+      if (with_server) {
+        log->error("dds.security with --discovery-server: not supported yet (fast-discovery-server takes no "
+                   "credentials, so the swarm's participants would refuse it); use simple discovery");
+        return hfc::app::kBadConfig;
+      }
+      std::vector<std::string> names;
+      if (want_plant) names.push_back("plant");
+      if (want_monitor) names.push_back("monitor");
+      for (int id : agents) names.push_back("agent-" + std::to_string(id));
+      for (const std::string& name : names)
+        for (const std::filesystem::path& f :
+             {std::filesystem::path(security) / "ca.pem", std::filesystem::path(security) / "governance.p7s",
+              std::filesystem::path(security) / name / "cert.pem", std::filesystem::path(security) / name / "key.pem",
+              std::filesystem::path(security) / name / "permissions.p7s"}) {
+          std::error_code ec;
+          if (!std::filesystem::is_regular_file(f, ec) || access(f.c_str(), R_OK) != 0) {
+            log->error("DDS Security (dds.security / HFC_DDS_SECURITY = {}): {} for participant '{}': {} "
+                       "(hfc_credentials makes a swarm's credentials); nothing started", security, f.string(), name,
+                       std::filesystem::exists(f, ec) ? "not a readable file" : "no such file");
+            return hfc::app::kFailure;
+          }
+        }
+    }
 
     // The same options for every child, exactly as the user typed them (the children load and check
     // the same configuration).

@@ -188,6 +188,28 @@ def security(tmp):
         no_abort(p.returncode, out, prog[0])
         check(p.returncode == 1 and "nowhere/ca.pem: no such file" in out and "hfc_credentials" in out,
               "%s without credentials: exit %s\n%s" % (prog[0], p.returncode, out[-800:]))
+    if WITHOUT_DDS:
+        return
+    # hfc_launch checks every child's credentials before it starts any: here agent 5's are missing.
+    cred = os.path.join(tmp, "cred")
+    os.makedirs(cred)
+    for f in ("ca.pem", "governance.p7s"):
+        write(os.path.join(cred, f), "x")
+    for name in ["plant", "monitor"] + ["agent-%d" % i for i in (1, 2, 3, 4, 6)]:
+        os.makedirs(os.path.join(cred, name))
+        for f in ("cert.pem", "key.pem", "permissions.p7s"):
+            write(os.path.join(cred, name, f), "x")
+    launch = [os.path.join(BIN, "hfc_launch"), "--config", PAPER, "--transport", "udp", "--set", "dds.security=" + cred,
+              "--domain", "134", "--out", os.path.join(tmp, "sec_run"), "--quiet"]
+    p = subprocess.run(launch, capture_output=True, text=True, timeout=60)
+    out = p.stdout + p.stderr
+    no_abort(p.returncode, out, "hfc_launch")
+    check(p.returncode == 1 and "agent-5/cert.pem for participant 'agent-5': no such file" in out and
+          "nothing started" in out and "started " not in out.replace("nothing started", ""),
+          "hfc_launch without agent 5's credentials: exit %s\n%s" % (p.returncode, out[-800:]))
+    p = subprocess.run(launch + ["--discovery-server"], capture_output=True, text=True, timeout=60)
+    check(p.returncode == 2 and "not supported yet" in p.stdout + p.stderr,
+          "hfc_launch --discovery-server with security: exit %s\n%s" % (p.returncode, (p.stdout + p.stderr)[-800:]))
 
 
 # --- 12. Real-time scheduling: out of range is a configuration error; not permitted, a refusal with the

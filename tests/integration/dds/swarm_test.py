@@ -366,7 +366,8 @@ def tui(bin_dir, domain):
     with tempfile.TemporaryDirectory() as tmp:
         tmux = ["tmux", "-L", "hfc_test_%d" % domain]  # a private server: nobody else's sessions
         out = os.path.join(tmp, "dds")
-        cmd = "%s --config %s --duration 8 --domain %d --out %s; echo HFC_EXIT=$?; sleep 60" % (
+        # 30 s of flight: at 4,000 steps/s an 8 s flight ended before the resized screen was captured.
+        cmd = "%s --config %s --duration 30 --domain %d --out %s; echo HFC_EXIT=$?; sleep 60" % (
             os.path.join(bin_dir, "hfc_launch"), PAPER, domain, out)
         env = dict(os.environ, TERM="xterm-256color")
         env.pop("TMUX", None)
@@ -385,7 +386,7 @@ def tui(bin_dir, domain):
             lines = shot.rstrip("\n").split("\n")
             check("hfc monitor | paper | lockstep shm" in shot, "no header on screen:\n" + shot)
             check(len(lines) <= 24 and max(len(l) for l in lines) <= 80, "does not fit 80x24:\n" + shot)
-            check(re.search(r"t\s+[0-9.]+ / 8 s \[#*\.*\]", shot), "no progress bar:\n" + shot)
+            check(re.search(r"t\s+[0-9.]+ / 30 s \[#*\.*\]", shot), "no progress bar:\n" + shot)
             for uav in range(1, 7):
                 check(re.search(r"^\s+%d\s+\S+e[-+]\d\d" % uav, shot, re.M), "no row for UAV %d:\n%s" % (uav, shot))
             check("flying" in shot and "steps/s" in shot, "no status or rate:\n" + shot)
@@ -396,9 +397,9 @@ def tui(bin_dir, domain):
             subprocess.run(tmux + ["resize-window", "-t", "hfc", "-x", "120", "-y", "40"], check=True)
             time.sleep(1.0)
             wide = screen()
-            if "HFC_EXIT" not in wide:
-                check(max(len(l) for l in wide.split("\n")) > 80, "the view did not use the wider terminal:\n" + wide)
-                check(re.search(r"edge.*edge", wide), "edges not laid out in columns at 120 wide:\n" + wide)
+            check("hfc monitor |" in wide, "the flight ended before the resized screen was captured:\n" + wide)
+            check(max(len(l) for l in wide.split("\n")) > 80, "the view did not use the wider terminal:\n" + wide)
+            check(re.search(r"edge.*edge", wide), "edges not laid out in columns at 120 wide:\n" + wide)
             deadline = time.time() + 90
             while time.time() < deadline and "HFC_EXIT=" not in screen():
                 time.sleep(0.5)
@@ -570,7 +571,8 @@ def secure(bin_dir, domain):
     """DDS Security (docs/security.md): hfc_credentials makes a swarm's credentials; a secure flight on UDP
     equals hfc_sim; a participant without credentials on the same domain sees no hfc topic and receives
     nothing, while one holding credentials sees them all; an agent with another CA's certificate, with
-    another agent's identity, or with permissions it edited, or without credentials, is refused at start."""
+    another agent's identity, with permissions it edited, with an expired certificate, or without
+    credentials, is refused at start."""
     import shutil
     import stat
     tool, topic, agent = (os.path.join(bin_dir, b) for b in ("hfc_credentials", "hfc_topic", "hfc_agent"))
@@ -644,6 +646,31 @@ def secure(bin_dir, domain):
                 open(p, "w").write(text.replace(edit[0], edit[1]))
             return d
 
+        def expired():
+            """agent-3's key and permissions, with a certificate of the same CA and subject that expired in 2024."""
+            d = variant("expired", os.path.join(cred, "agent-3"))
+            work = os.path.join(tmp, "expired-ca")
+            os.mkdir(work)
+            open(os.path.join(work, "index.txt"), "w").close()
+            open(os.path.join(work, "serial"), "w").write("01\n")
+            open(os.path.join(work, "ca.cnf"), "w").write(
+                "[ca]\ndefault_ca = hfc\n[hfc]\ndatabase = index.txt\nnew_certs_dir = .\nserial = serial\n"
+                "default_md = sha256\npolicy = any\n[any]\norganizationName = optional\ncommonName = supplied\n")
+            open(os.path.join(work, "ext"), "w").write(
+                "basicConstraints=CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n")
+            for cmd in (["req", "-new", "-key", os.path.join(d, "agent-3", "key.pem"), "-subj", "/O=hfc/CN=agent-3",
+                         "-out", "a.csr"],
+                        ["ca", "-batch", "-config", "ca.cnf", "-cert", os.path.join(cred, "ca.pem"), "-keyfile",
+                         os.path.join(cred, "ca.key"), "-in", "a.csr", "-out", os.path.join(d, "agent-3", "cert.pem"),
+                         "-startdate", "20240101000000Z", "-enddate", "20240102000000Z", "-extfile", "ext",
+                         "-preserveDN", "-notext"]):
+                r = subprocess.run(["openssl"] + cmd, cwd=work, capture_output=True, text=True)
+                check(r.returncode == 0, "openssl %s: %s" % (cmd[0], r.stderr))
+            subject = subprocess.run(["openssl", "x509", "-in", os.path.join(d, "agent-3", "cert.pem"), "-noout",
+                                      "-subject", "-nameopt", "RFC2253"], capture_output=True, text=True).stdout
+            check("CN=agent-3,O=hfc" in subject, "the expired certificate's subject: %s" % subject)
+            return d
+
         code, out = start_agent(cred)
         check(code == 4 and "not ready after 2 s" in out, "agent 3 with its own credentials: %d %s" % (code, out[-600:]))
         other = os.path.join(tmp, "other")
@@ -657,6 +684,7 @@ def secure(bin_dir, domain):
                                            ("<topic>hfc/command/uav3</topic>", "<topic>hfc/command/uav*</topic>")),
                                    "DDS Security refused participant 'agent-3'"),
             "no credentials": (variant("missing", None), "agent-3/cert.pem: no such file"),
+            "an expired certificate": (expired(), "DDS Security refused participant 'agent-3'"),
         }
         for what, (d, expected) in refused.items():
             code, out = start_agent(d)
