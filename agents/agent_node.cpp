@@ -50,8 +50,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     command_writer = participant.writer<MotorCommandPubSubType>(dds::command_topic(opt.uav_id), dds::kLockstepProfile);
     error_writer = participant.writer<VirtualErrorPubSubType>(dds::virtual_error_topic(opt.uav_id), dds::kErrorProfile);
     if (opt.expect_monitor)
-      diag_writer = participant.writer<AgentDiagnosticsBatchPubSubType>(dds::kDiagnosticsTopic, dds::kRecordProfile);
-    status_writer = participant.writer<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
+      diag_writer = participant.writer<AgentDiagnosticsBatchPubSubType>(dds::diagnostics_topic(options.uav_id), dds::kRecordProfile);
+    status_writer = participant.writer<AgentStatusPubSubType>(dds::agent_status_topic(options.uav_id), dds::kStatusProfile);
     plant_status_reader = participant.reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
     // Readers only for in-neighbours: the graph decides who listens to whom.
     for (const InNeighbour& n : neighbours)

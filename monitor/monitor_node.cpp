@@ -115,9 +115,14 @@ struct MonitorNode::Impl {
     using namespace hfc::msg;
     participant = std::make_unique<dds::Participant>(s.dds, s.size(), "monitor");
     telemetry_reader = participant->reader<PlantTelemetryBatchPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
-    diag_reader = participant->reader<AgentDiagnosticsBatchPubSubType>(dds::kDiagnosticsTopic, dds::kRecordProfile);
+    diag_readers.clear();
+    agent_status_readers.clear();
+    for (int i = 1; i <= n; ++i) {
+      diag_readers.push_back(
+          participant->reader<AgentDiagnosticsBatchPubSubType>(dds::diagnostics_topic(i), dds::kRecordProfile));
+      agent_status_readers.push_back(participant->reader<AgentStatusPubSubType>(dds::agent_status_topic(i), dds::kStatusProfile));
+    }
     plant_status_reader = participant->reader<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
-    agent_status_reader = participant->reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
     dds::listen(readers(), &listener);
   }
 
@@ -129,7 +134,10 @@ struct MonitorNode::Impl {
   }
 
   std::vector<fdds::DataReader*> readers() {
-    return {telemetry_reader, diag_reader, plant_status_reader, agent_status_reader};
+    std::vector<fdds::DataReader*> r{telemetry_reader, plant_status_reader};
+    r.insert(r.end(), diag_readers.begin(), diag_readers.end());
+    r.insert(r.end(), agent_status_readers.begin(), agent_status_readers.end());
+    return r;
   }
 
   void drain(StepAssembler& a, Seconds now) {
@@ -141,12 +149,22 @@ struct MonitorNode::Impl {
       for (const msg::PlantTelemetry& m : b.steps()) a.on_telemetry(telemetry_step(m, b));
       step_rate = b.step_rate();
     }
-    diagnostics.clear();
-    dds::take_all(diag_reader, diagnostics);
-    for (const msg::AgentDiagnosticsBatch& b : diagnostics) {
-      if (!b.steps().empty())
-        log->debug("diagnostics of UAV {}: steps {}..{}", b.uav_id(), b.steps().front().step(), b.steps().back().step());
-      for (const msg::AgentDiagnostics& d : b.steps()) a.on_diagnostics(b.uav_id(), d.step(), controller_side(d));
+    for (int i = 0; i < n; ++i) {
+      diagnostics.clear();
+      dds::take_all(diag_readers[static_cast<size_t>(i)], diagnostics);
+      for (const msg::AgentDiagnosticsBatch& b : diagnostics) {
+        // Only UAV i's agent may write UAV i's diagnostics topic (DDS Security): a batch claiming another
+        // UAV is a buggy or hostile writer's, and is not recorded.
+        if (b.uav_id() != i + 1) {
+          if (foreign_batches++ < 10)
+            log->warn("ignored a diagnostics batch claiming UAV {} on UAV {}'s diagnostics topic", b.uav_id(), i + 1);
+          continue;
+        }
+        if (!b.steps().empty())
+          log->debug("diagnostics of UAV {}: steps {}..{}", b.uav_id(), b.steps().front().step(),
+                     b.steps().back().step());
+        for (const msg::AgentDiagnostics& d : b.steps()) a.on_diagnostics(b.uav_id(), d.step(), controller_side(d));
+      }
     }
     plant_statuses.clear();
     dds::take_all(plant_status_reader, plant_statuses);
@@ -155,11 +173,14 @@ struct MonitorNode::Impl {
       status.on_plant(p);
       a.on_plant(p.phase, p.step, p.message, now);
     }
-    agent_statuses.clear();
-    dds::take_all(agent_status_reader, agent_statuses);
-    for (const msg::AgentStatus& m : agent_statuses) {
-      const AgentStatusSample st = agent_status(m);
-      if (status.on_agent(st)) a.on_agent(st.uav_id, st.phase);
+    for (int i = 0; i < n; ++i) {
+      agent_statuses.clear();
+      dds::take_all(agent_status_readers[static_cast<size_t>(i)], agent_statuses);
+      for (const msg::AgentStatus& m : agent_statuses) {
+        AgentStatusSample st = agent_status(m);
+        st.topic_uav = i + 1;
+        if (status.on_agent(st)) a.on_agent(st.uav_id, st.phase);
+      }
     }
   }
 
@@ -309,9 +330,9 @@ struct MonitorNode::Impl {
   int n;
   std::unique_ptr<dds::Participant> participant;
   fdds::DataReader* telemetry_reader = nullptr;
-  fdds::DataReader* diag_reader = nullptr;
+  std::vector<fdds::DataReader*> diag_readers;          // per UAV
   fdds::DataReader* plant_status_reader = nullptr;
-  fdds::DataReader* agent_status_reader = nullptr;
+  std::vector<fdds::DataReader*> agent_status_readers;  // per UAV
   dds::Waker waker;
   dds::ForwardingListener listener;
 
@@ -321,7 +342,7 @@ struct MonitorNode::Impl {
   std::vector<msg::AgentStatus> agent_statuses;
   SwarmStatus status;
   std::vector<double> trend;               // formation error every kTrendPeriod of flight
-  std::uint64_t held = 0, misses = 0;
+  std::uint64_t held = 0, misses = 0, foreign_batches = 0;
   double step_rate = 0.0;
   std::vector<UavRecord> records;
 };

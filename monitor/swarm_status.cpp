@@ -5,7 +5,7 @@ namespace hfc::monitor {
 SwarmStatus::SwarmStatus(const FormationGraph& graph, std::uint64_t fault_seed) : graph_(graph), seed_(fault_seed) {}
 
 bool SwarmStatus::on_agent(const AgentStatusSample& s) {
-  if (s.uav_id < 1 || s.uav_id > graph_.size()) {
+  if (s.uav_id < 1 || s.uav_id > graph_.size() || (s.topic_uav != 0 && s.topic_uav != s.uav_id)) {
     ++ignored_;
     return false;
   }

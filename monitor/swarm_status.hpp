@@ -10,7 +10,8 @@
 //                earlier one (the counts are cumulative).
 //   console      an edge is shown as its receiver's latest status says; before the receiver reports,
 //                the graph's edges are listed with state UNKNOWN.
-//   ids          a status for a UAV outside 1..n is ignored (counted in ignored()).
+//   ids          a status for a UAV outside 1..n, or claiming another UAV than its topic's (only UAV i's
+//                agent may write UAV i's status topic under DDS Security), is ignored (counted in ignored()).
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -35,6 +36,7 @@ struct AgentStatusSample {
     FaultReport::Edge faults;
   };
   int uav_id = 0;
+  int topic_uav = 0;  ///< the status topic's UAV (each UAV has its own); 0: not known
   std::int64_t pid = 0, start_step = 0;
   AgentPhase phase = AgentPhase::kStarting;
   std::vector<Edge> edges;
@@ -55,7 +57,7 @@ class SwarmStatus {
   SwarmStatus(const FormationGraph& graph, std::uint64_t fault_seed);
 
   void on_plant(const PlantStatusSample& s) { plant_ = s; }
-  /// False (and ignored) for a UAV id outside the graph.
+  /// False (and ignored) for a UAV id outside the graph, or other than its topic's.
   bool on_agent(const AgentStatusSample& s);
 
   const std::optional<PlantStatusSample>& plant() const { return plant_; }

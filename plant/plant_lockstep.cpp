@@ -113,7 +113,17 @@ void PlantLockstep::on_command(int topic_uav, int uav_id, std::int64_t step, con
 }
 
 void PlantLockstep::on_drain(const PlantDrain& d, Seconds now) {
-  for (const PlantDrain::Status& st : d.statuses) on_agent_status(st.uav_id, st.who, st.phase, st.pid, now);
+  for (const PlantDrain::Status& st : d.statuses) {
+    // Each UAV's status has its own topic, which only its agent may write under DDS Security: a status
+    // claiming another UAV is a buggy or hostile writer's, and counts for neither.
+    if (st.topic_uav != 0 && st.topic_uav != st.uav_id) {
+      if (rejected_logged_++ < kRejectLogs)
+        log(LogLevel::kWarn, "ignored a status claiming UAV " + std::to_string(st.uav_id) + " on UAV " +
+                                 std::to_string(st.topic_uav) + "'s status topic (pid " + std::to_string(st.pid) + ")");
+      continue;
+    }
+    on_agent_status(st.uav_id, st.who, st.phase, st.pid, now);
+  }
   for (const PlantDrain::Command& c : d.commands) on_command(c.topic_uav, c.uav_id, c.step, c.forces, c.who, now);
 }
 

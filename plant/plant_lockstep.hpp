@@ -84,7 +84,8 @@ struct PlantReport {
 /// the protocol's order, not the order the readers were taken in.
 struct PlantDrain {
   struct Status {
-    int uav_id = 0;
+    int topic_uav = 0;  ///< the status topic's UAV (1-based)
+    int uav_id = 0;     ///< what the sample says
     ParticipantId who{};
     AgentPhase phase = AgentPhase::kStarting;
     std::int64_t pid = 0;

@@ -66,7 +66,9 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     if (opt.expect_monitor)
       telemetry_writer = participant.writer<PlantTelemetryBatchPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
     status_writer = participant.writer<PlantStatusPubSubType>(dds::kPlantStatusTopic, dds::kStatusProfile);
-    agent_status_reader = participant.reader<AgentStatusPubSubType>(dds::kAgentStatusTopic, dds::kStatusProfile);
+    for (int i = 0; i < n; ++i)
+      agent_status_readers.push_back(
+          participant.reader<AgentStatusPubSubType>(dds::agent_status_topic(i + 1), dds::kStatusProfile));
     machine.emplace(scenario, PlantLockstep::Params{opt.expect_monitor}, *this, dds::monotonic_now());
     // Samples are handled in the listener's own thread: the protocol runs there, under `mutex`, so the
     // command that completes a step also publishes the next states, with no wake-up of the main thread
@@ -89,7 +91,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   std::vector<fdds::DataReader*> all_readers() {
     std::vector<fdds::DataReader*> r = command_readers;
-    r.push_back(agent_status_reader);
+    r.insert(r.end(), agent_status_readers.begin(), agent_status_readers.end());
     return r;
   }
 
@@ -102,9 +104,9 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     if (i >= 0) {
       for (msg::MotorCommand m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) in.commands.push_back({i + 1, m.uav_id(), m.step(), dds::get<4>(m.motor_forces()), id_of(info)});
-    } else if (r == agent_status_reader) {
+    } else if (const int j = dds::index_of(agent_status_readers, r); j >= 0) {
       for (msg::AgentStatus m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
-        if (info.valid_data) in.statuses.push_back({m.uav_id(), id_of(info), dds::from_msg(m.phase()), m.pid()});
+        if (info.valid_data) in.statuses.push_back({j + 1, m.uav_id(), id_of(info), dds::from_msg(m.phase()), m.pid()});
     }
   }
 
@@ -287,7 +289,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   std::vector<fdds::DataReader*> command_readers;
   fdds::DataWriter* telemetry_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
-  fdds::DataReader* agent_status_reader = nullptr;
+  std::vector<fdds::DataReader*> agent_status_readers;  // per UAV
 
   dds::Waker waker;
   dds::ForwardingListener listener;

@@ -21,7 +21,8 @@ FILE_OPTIONS = {"--config", "--stats", "--sim"}
 DIR_OPTIONS = {"--out", "--compare"}
 TOPICS = (["hfc/state/uav%d" % i for i in range(1, 7)] + ["hfc/command/uav%d" % i for i in range(1, 7)]
           + ["hfc/virtual_error/uav%d" % i for i in range(1, 7)]
-          + ["hfc/diagnostics", "hfc/plant/telemetry", "hfc/agent/status", "hfc/plant/status"])
+          + ["hfc/diagnostics/uav%d" % i for i in range(1, 7)] + ["hfc/agent/status/uav%d" % i for i in range(1, 7)]
+          + ["hfc/plant/telemetry", "hfc/plant/status"])
 POSITIONAL = {"hfc_plot": "dirs", "hfc_topic echo": "topics", "hfc_topic hz": "topics"}
 
 OPTION_RE = re.compile(r"^\s+(?:-\w,\s?)?(--[A-Za-z][\w-]*)(?: (\S+))?")

@@ -52,20 +52,22 @@ def resolved_scenario(config):
 def state(i): return "hfc/state/uav%d" % i
 def error(i): return "hfc/virtual_error/uav%d" % i
 def command(i): return "hfc/command/uav%d" % i
-DIAGNOSTICS, TELEMETRY, AGENT_STATUS, PLANT_STATUS = (
-    "hfc/diagnostics", "hfc/plant/telemetry", "hfc/agent/status", "hfc/plant/status")
+def diagnostics(i): return "hfc/diagnostics/uav%d" % i
+def agent_status(i): return "hfc/agent/status/uav%d" % i
+TELEMETRY, PLANT_STATUS = "hfc/plant/telemetry", "hfc/plant/status"
 
 
 def roles(n, adjacency):
     """{participant name: (publishes, subscribes)}, least privilege per role."""
+    uavs = range(1, n + 1)
     r = {
-        "plant": ([state(i) for i in range(1, n + 1)] + [TELEMETRY, PLANT_STATUS],
-                  [command(i) for i in range(1, n + 1)] + [AGENT_STATUS]),
-        "monitor": ([], [TELEMETRY, DIAGNOSTICS, PLANT_STATUS, AGENT_STATUS]),
+        "plant": ([state(i) for i in uavs] + [TELEMETRY, PLANT_STATUS],
+                  [command(i) for i in uavs] + [agent_status(i) for i in uavs]),
+        "monitor": ([], [TELEMETRY, PLANT_STATUS] + [diagnostics(i) for i in uavs] + [agent_status(i) for i in uavs]),
     }
     for i in range(1, n + 1):
         in_neighbours = [j + 1 for j, a in enumerate(adjacency[i - 1]) if a]
-        r["agent-%d" % i] = ([error(i), command(i), DIAGNOSTICS, AGENT_STATUS],
+        r["agent-%d" % i] = ([error(i), command(i), diagnostics(i), agent_status(i)],
                              [state(i), PLANT_STATUS] + [error(j) for j in in_neighbours])
     return r
 

@@ -19,15 +19,15 @@ const std::vector<PerUav>& per_uav() {
       {TopicKind::kState, "hfc/state/uav", "hfc::msg::UavState", dds::kLockstepProfile},
       {TopicKind::kCommand, "hfc/command/uav", "hfc::msg::MotorCommand", dds::kLockstepProfile},
       {TopicKind::kVirtualError, "hfc/virtual_error/uav", "hfc::msg::VirtualError", dds::kErrorProfile},
+      {TopicKind::kDiagnostics, "hfc/diagnostics/uav", "hfc::msg::AgentDiagnosticsBatch", kObserveRecordProfile},
+      {TopicKind::kAgentStatus, "hfc/agent/status/uav", "hfc::msg::AgentStatus", dds::kStatusProfile},
   };
   return v;
 }
 
 std::vector<TopicInfo> shared_topics() {
   return {
-      {dds::kDiagnosticsTopic, TopicKind::kDiagnostics, "hfc::msg::AgentDiagnosticsBatch", kObserveRecordProfile, 0},
       {dds::kTelemetryTopic, TopicKind::kTelemetry, "hfc::msg::PlantTelemetryBatch", kObserveRecordProfile, 0},
-      {dds::kAgentStatusTopic, TopicKind::kAgentStatus, "hfc::msg::AgentStatus", dds::kStatusProfile, 0},
       {dds::kPlantStatusTopic, TopicKind::kPlantStatus, "hfc::msg::PlantStatus", dds::kStatusProfile, 0},
   };
 }
@@ -36,6 +36,8 @@ std::string per_uav_name(const PerUav& p, int id) {
   switch (p.kind) {
     case TopicKind::kState: return dds::state_topic(id);
     case TopicKind::kCommand: return dds::command_topic(id);
+    case TopicKind::kDiagnostics: return dds::diagnostics_topic(id);
+    case TopicKind::kAgentStatus: return dds::agent_status_topic(id);
     default: return dds::virtual_error_topic(id);
   }
 }

@@ -18,9 +18,9 @@ enum class TopicKind {
   kState,          ///< hfc/state/uav<i>          UavState
   kCommand,        ///< hfc/command/uav<i>        MotorCommand
   kVirtualError,   ///< hfc/virtual_error/uav<i>  VirtualError
-  kDiagnostics,    ///< hfc/diagnostics           AgentDiagnosticsBatch
+  kDiagnostics,    ///< hfc/diagnostics/uav<i>    AgentDiagnosticsBatch
   kTelemetry,      ///< hfc/plant/telemetry       PlantTelemetryBatch
-  kAgentStatus,    ///< hfc/agent/status          AgentStatus
+  kAgentStatus,    ///< hfc/agent/status/uav<i>   AgentStatus
   kPlantStatus,    ///< hfc/plant/status          PlantStatus
 };
 

@@ -1,7 +1,7 @@
 #pragma once
-// DDS topic names of hfc (types in idl/hfc.idl).  One state, one command and one virtual-error topic per
-// UAV: an agent's readers are exactly its graph edges, and each topic has one legitimate writer (DDS
-// Security can then grant each agent its own topics only).
+// DDS topic names of hfc (types in idl/hfc.idl).  One state, command, virtual-error, diagnostics and
+// agent-status topic per UAV: an agent's readers are exactly its graph edges, and each topic has one
+// legitimate writer, so DDS Security can grant each agent its own topics only (docs/security.md).
 #include <string>
 
 namespace hfc::dds {
@@ -9,9 +9,9 @@ namespace hfc::dds {
 inline std::string state_topic(int uav_id) { return "hfc/state/uav" + std::to_string(uav_id); }
 inline std::string virtual_error_topic(int uav_id) { return "hfc/virtual_error/uav" + std::to_string(uav_id); }
 inline std::string command_topic(int uav_id) { return "hfc/command/uav" + std::to_string(uav_id); }
-inline const std::string kDiagnosticsTopic = "hfc/diagnostics";
+inline std::string diagnostics_topic(int uav_id) { return "hfc/diagnostics/uav" + std::to_string(uav_id); }
+inline std::string agent_status_topic(int uav_id) { return "hfc/agent/status/uav" + std::to_string(uav_id); }
 inline const std::string kTelemetryTopic = "hfc/plant/telemetry";
-inline const std::string kAgentStatusTopic = "hfc/agent/status";
 inline const std::string kPlantStatusTopic = "hfc/plant/status";
 
 // Endpoint profile names in config/dds/hfc_profiles.xml.

@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       std::vector<eprosima::fastdds::dds::DataWriter*> commands;
       for (int i = 1; i <= scenario->size(); ++i)
         commands.push_back(p.writer<hfc::msg::MotorCommandPubSubType>(hfc::dds::command_topic(i), hfc::dds::kLockstepProfile));
-      auto* status = p.writer<hfc::msg::AgentStatusPubSubType>(hfc::dds::kAgentStatusTopic, hfc::dds::kStatusProfile);
+      auto* status = p.writer<hfc::msg::AgentStatusPubSubType>(hfc::dds::agent_status_topic(1), hfc::dds::kStatusProfile);
       auto* errors = p.writer<hfc::msg::VirtualErrorPubSubType>(hfc::dds::virtual_error_topic(1), hfc::dds::kErrorProfile);
       auto* states_out = p.writer<hfc::msg::UavStatePubSubType>(hfc::dds::state_topic(1), hfc::dds::kLockstepProfile);
       auto* states_in = p.reader<hfc::msg::UavStatePubSubType>(hfc::dds::state_topic(2), hfc::dds::kLockstepProfile);

@@ -594,6 +594,9 @@ def secure(bin_dir, domain):
         check(re.findall(r"virtual_error/uav(\d+)", pub) == ["3"] and re.findall(r"virtual_error/uav(\d+)", sub) == ["2"],
               "agent-3's virtual-error grants: %s" % perms)
         check(re.findall(r"command/uav(\d+)", pub) == ["3"] and "command" not in sub, "agent-3's command grants")
+        check(re.findall(r"<topic>hfc/(diagnostics|agent/status)/uav(\d+)</topic>", pub) ==
+              [("diagnostics", "3"), ("agent/status", "3")] and "diagnostics" not in sub and "agent/status" not in sub,
+              "agent-3's diagnostics and status grants: %s" % perms)
 
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", duration, "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)

@@ -57,8 +57,8 @@ def bad_input(bin_dir, domain):
         check("Traceback" not in err and "terminate called" not in err, "hfc_topic %s aborted:\n%s" % (args, err))
         return err
     err = refused(["echo", "hfc/nosuch"], "unknown topic 'hfc/nosuch'")
-    for known in ["hfc/state/uav<i>", "hfc/command/uav<i>", "hfc/virtual_error/uav<i>", "hfc/diagnostics",
-                  "hfc/plant/telemetry", "hfc/agent/status", "hfc/plant/status", "i = 1..6"]:
+    for known in ["hfc/state/uav<i>", "hfc/command/uav<i>", "hfc/virtual_error/uav<i>", "hfc/diagnostics/uav<i>",
+                  "hfc/plant/telemetry", "hfc/agent/status/uav<i>", "hfc/plant/status", "i = 1..6"]:
         check(known in err, "the unknown-topic message does not list %s:\n%s" % (known, err))
     refused(["hz", "hfc/state/uav7"], "unknown topic 'hfc/state/uav7'")
     refused(["echo", "hfc/state/uav03"], "unknown topic")
@@ -221,6 +221,13 @@ def listing(bin_dir, domain):
         type_, writers, readers, who = rows["hfc/command/uav%d" % i]
         check(type_ == "hfc::msg::MotorCommand" and writers == 1 and readers == 1 and "agent-%d" % i in who,
               "hfc/command/uav%d: %s" % (i, rows["hfc/command/uav%d" % i]))
+        # Each agent's diagnostics and status have a topic of their own, with that agent as the only writer.
+        for name, type_want in (("hfc/diagnostics/uav%d" % i, "hfc::msg::AgentDiagnosticsBatch"),
+                                ("hfc/agent/status/uav%d" % i, "hfc::msg::AgentStatus")):
+            check(name in rows and rows[name][0] == type_want and rows[name][1] == 1 and
+                  "agent-%d" % i in rows[name][3].split(",") and "monitor" in rows[name][3].split(","),
+                  "%s: %s (want %s, 1 writer: agent-%d, the monitor reading):\n%s" % (name, rows.get(name), type_want,
+                                                                                   i, out))
     check(rows.get("hfc/plant/status", ("",))[0] == "hfc::msg::PlantStatus", "no hfc/plant/status:\n%s" % out)
     check(re.search(r"^\d+ topics, \d+ other participants on domain %d \(shm\)" % domain, out, re.M),
           "no footer:\n%s" % out)

@@ -65,6 +65,17 @@ TEST_F(SwarmStatusTest, AStatusForAUavOutsideTheGraphIsIgnored) {
   EXPECT_EQ(status.injected(), 0u);
 }
 
+TEST_F(SwarmStatusTest, AStatusClaimingAnotherUavThanItsTopicsIsIgnored) {
+  AgentStatusSample s = uav2(1, 0, 99, 99);
+  s.topic_uav = 3;  // on UAV 3's topic, claiming UAV 2
+  EXPECT_FALSE(status.on_agent(s));
+  EXPECT_EQ(status.agent(2), nullptr);
+  EXPECT_EQ(status.ignored(), 1u);
+  s.topic_uav = 2;
+  EXPECT_TRUE(status.on_agent(s));
+  ASSERT_NE(status.agent(2), nullptr);
+}
+
 TEST_F(SwarmStatusTest, EdgesAreListedFromTheGraphAndShownAsTheirReceiverReports) {
   auto edges = status.edges();
   ASSERT_EQ(edges.size(), 3u);

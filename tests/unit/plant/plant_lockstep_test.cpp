@@ -214,6 +214,24 @@ TEST_F(PlantLockstepTest, ASecondClaimantTakesOverOnlyOnceTheFirstIsSilent) {
   EXPECT_EQ(rejected(CommandReject::kImpostor), 1u);
 }
 
+TEST_F(PlantLockstepTest, AStatusClaimingAnotherUavOnAUavsStatusTopicCountsForNeither) {
+  // Given a run at step 1, When UAV 3's status topic carries a DIVERGED status claiming UAV 2, from UAV 3's
+  // own participant, Then it ends nothing and UAV 2 keeps its agent; the same status on UAV 2's topic would.
+  running();
+  all_commands(0);
+  m->poll(now);
+  PlantDrain d;
+  d.statuses.push_back({3, 2, who(3), AgentPhase::kDiverged, 1003});
+  m->on_drain(d, now);
+  EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);
+  all_commands(1);
+  m->poll(now);
+  EXPECT_EQ(m->steps(), 2);
+  d.statuses = {{2, 2, who(2), AgentPhase::kDiverged, 1002}};
+  m->on_drain(d, now);
+  EXPECT_EQ(m->poll(now).exit_code, 3);
+}
+
 TEST_F(PlantLockstepTest, ADrainFilesStatusesBeforeCommandsSoARestartedAgentsFirstCommandIsItsOwn) {
   running();
   all_commands(0);
@@ -224,7 +242,7 @@ TEST_F(PlantLockstepTest, ADrainFilesStatusesBeforeCommandsSoARestartedAgentsFir
   m->on_agent_status(6, who(6), AgentPhase::kDone, 1006, now);
   PlantDrain d;
   d.commands.push_back({6, 6, 1, Vec4::Constant(5.0), who(16)});
-  d.statuses.push_back({6, who(16), AgentPhase::kRunning, 2006});
+  d.statuses.push_back({6, 6, who(16), AgentPhase::kRunning, 2006});
   m->on_drain(d, now);
   EXPECT_EQ(rejected(CommandReject::kImpostor), 0u);
   EXPECT_EQ(m->poll(now).outcome, Outcome::kContinue);

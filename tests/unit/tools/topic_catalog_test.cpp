@@ -11,10 +11,11 @@
 namespace hfc::tools {
 namespace {
 
-TEST(TopicCatalog, ListsThreePerUavTopicsPerUavAndTheFourSharedOnes) {
-  // Given a swarm of 6 UAVs, when its topics are listed, then there are 3 x 6 + 4 of them.
+TEST(TopicCatalog, ListsFivePerUavTopicsPerUavAndTheTwoSharedOnes) {
+  // Given a swarm of 6 UAVs, when its topics are listed, then there are 5 x 6 + 2 of them: the plant's
+  // telemetry and status are the only topics with one writer for every UAV.
   const auto topics = known_topics(6);
-  ASSERT_EQ(topics.size(), 22u);
+  ASSERT_EQ(topics.size(), 32u);
   EXPECT_EQ(topics.front().name, "hfc/state/uav1");
   EXPECT_EQ(topics.back().name, "hfc/plant/status");
 }
@@ -31,9 +32,9 @@ TEST(TopicCatalog, MapsEachTopicToItsTypeAndTheProfileItIsReadWith) {
       {"hfc/command/uav6", TopicKind::kCommand, "hfc::msg::MotorCommand", dds::kLockstepProfile, 6},
       {"hfc/virtual_error/uav1", TopicKind::kVirtualError, "hfc::msg::VirtualError", dds::kErrorProfile, 1},
       // The record topics are read BEST_EFFORT: an observer never holds the KEEP_ALL writers' histories.
-      {"hfc/diagnostics", TopicKind::kDiagnostics, "hfc::msg::AgentDiagnosticsBatch", kObserveRecordProfile, 0},
+      {"hfc/diagnostics/uav2", TopicKind::kDiagnostics, "hfc::msg::AgentDiagnosticsBatch", kObserveRecordProfile, 2},
       {"hfc/plant/telemetry", TopicKind::kTelemetry, "hfc::msg::PlantTelemetryBatch", kObserveRecordProfile, 0},
-      {"hfc/agent/status", TopicKind::kAgentStatus, "hfc::msg::AgentStatus", dds::kStatusProfile, 0},
+      {"hfc/agent/status/uav5", TopicKind::kAgentStatus, "hfc::msg::AgentStatus", dds::kStatusProfile, 5},
       {"hfc/plant/status", TopicKind::kPlantStatus, "hfc::msg::PlantStatus", dds::kStatusProfile, 0},
   };
   for (const auto& c : cases) {
@@ -62,6 +63,8 @@ TEST(TopicCatalog, UsesTheNamesOfTopicNamesHpp) {
     EXPECT_TRUE(find_topic(dds::state_topic(id), 4));
     EXPECT_TRUE(find_topic(dds::command_topic(id), 4));
     EXPECT_TRUE(find_topic(dds::virtual_error_topic(id), 4));
+    EXPECT_TRUE(find_topic(dds::diagnostics_topic(id), 4));
+    EXPECT_TRUE(find_topic(dds::agent_status_topic(id), 4));
   }
   for (const auto& t : known_topics(4)) EXPECT_TRUE(find_topic(t.name, 4)) << t.name;
 }
@@ -69,7 +72,7 @@ TEST(TopicCatalog, UsesTheNamesOfTopicNamesHpp) {
 TEST(TopicCatalog, RefusesUnknownNamesAndUavIdsOutsideTheSwarm) {
   for (const char* bad : {"", "hfc/state", "hfc/state/uav", "hfc/state/uav0", "hfc/state/uav7", "hfc/state/uav03",
                           "hfc/state/uav3x", "hfc/state/uav-1", "hfc/state/uav+3", "hfc/state/uav 3", "hfc/command",
-                          "hfc/plant/status/", "HFC/PLANT/STATUS", "hfc/state/uav99999999999999999999", "rt/chatter"})
+                          "hfc/plant/status/", "HFC/PLANT/STATUS", "hfc/diagnostics", "hfc/agent/status", "hfc/agent/status/uav7", "hfc/state/uav99999999999999999999", "rt/chatter"})
     EXPECT_FALSE(find_topic(bad, 6)) << bad;
 }
 
