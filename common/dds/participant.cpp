@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -99,6 +100,14 @@ void enable_security(fdds::DomainParticipantQos& qos, const Credentials& c) {
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(c.governance));
   p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(c.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+  // The authentication handshake travels in one unfragmented sample, whose buffer Fast DDS 2.9.1 sizes by
+  // the transport's message size: with the 1400 bytes of the profile for hosts, every handshake failed
+  // ("Cannot serialize ParticipantGenericMessage"; a handshake carries a certificate and a permissions
+  // document, several kB).  So a secure participant sends datagrams of up to kLoopbackMessageSize on
+  // every address, as on loopback.
+  for (auto& t : qos.transport().user_transports)
+    if (auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t))
+      udp->maxMessageSize = std::max(udp->maxMessageSize, kLoopbackMessageSize);
 }
 
 

@@ -17,6 +17,7 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
               error re-converges (100 s).  Agents cut off for dds.rebuild_after (6 s here) rebuild their
               participants: the discovery server can keep one without its endpoints (README).
+  secure_multihost  DDS Security on 3 hosts with simple discovery: the 20 s flight equals hfc_sim's.
 """
 import contextlib
 import json
@@ -121,7 +122,7 @@ class Swarm:
     DS_HOSTS = ["ds", "monitor"] + HOSTS
 
     def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True, server=True,
-                 monitor_apart=False):
+                 monitor_apart=False, security=None):
         self.hosts, self.procs, self.tmp, self.server = hosts, procs, tmp, server
         self.monitor_host = "monitor" if monitor_apart else "plant"
         layout = [("plant", "plant"), ("monitor", "monitor")] if monitor_apart else [("plant", "plant,monitor")]
@@ -138,6 +139,8 @@ class Swarm:
         for host, only in layout:
             # As in docker compose: the profiles named by the environment.
             env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES}
+            if security:
+                env["HFC_DDS_SECURITY"] = security
             if server:
                 env["ROS_DISCOVERY_SERVER"] = self.locator
             else:
@@ -314,7 +317,31 @@ def netfaults(bin_dir, domain):
                   final))
 
 
-CASES = {"multihost": multihost, "netloss": netloss, "netfaults": netfaults}
+def secure_multihost(bin_dir, domain):
+    """DDS Security across hosts: plant + monitor, agents 1-3 and agents 4-6 each in a namespace of their own,
+    simple discovery over the veth addresses (hfc_launch refuses security with a discovery server), every
+    participant with its credentials from hfc_credentials: the 20 s flight equals hfc_sim's."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cred = os.path.join(tmp, "cred")
+        made = subprocess.run([os.path.join(bin_dir, "hfc_credentials"), "--config", PAPER, "--out", cred],
+                              capture_output=True, text=True)
+        check(made.returncode == 0, "hfc_credentials: " + made.stderr)
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "20", "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        with Hosts("10.77.4", Swarm.HOSTS) as hosts, harness.Procs() as procs:
+            t0 = time.time()
+            swarm = Swarm(hosts, procs, bin_dir, tmp, domain, PAPER, 20, server=False, security=cred)
+            swarm.wait(900)
+            worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), swarm.out)
+            plant_log = open(swarm.log("plant")).read()
+            check("DDS Security" not in plant_log or "refused" not in plant_log, "a refusal:\n" + plant_log[-2000:])
+            print("secure, 3 hosts (%s), simple discovery: %d rows equal to hfc_sim, max relative difference %.3g "
+                  "(%.0f s wall)" % (", ".join("%s %s" % kv for kv in hosts.addr.items()), rows, worst,
+                                     time.time() - t0))
+
+
+CASES = {"multihost": multihost, "netloss": netloss, "netfaults": netfaults, "secure_multihost": secure_multihost}
 
 def on_sigterm(signum, frame):
     raise SystemExit(128 + signum)  # unwinds the with-blocks: processes reaped, namespaces removed
