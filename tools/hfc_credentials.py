@@ -7,7 +7,8 @@ Writes, with Debian's openssl:
   DIR/ca.pem, DIR/ca.key         one CA, both the identity and the permissions CA (ECDSA P-256);
   DIR/governance.xml, .p7s       join access control on, discovery and liveliness encrypted, every RTPS
                                  message signed or encrypted (--protection), every hfc topic access-controlled;
-  DIR/<name>/cert.pem, key.pem   one identity per participant: plant, monitor, agent-1 .. agent-N;
+  DIR/<name>/cert.pem, key.pem   one identity per participant: plant, monitor, agent-1 .. agent-N, and
+                                 hfc_topic (an observer that reads every topic and writes none);
   DIR/<name>/permissions.xml, .p7s
                                  what that participant may publish and subscribe, from the scenario's
                                  graph: agent i reads the virtual errors of its in-neighbours only
@@ -64,6 +65,9 @@ def roles(n, adjacency):
         "plant": ([state(i) for i in uavs] + [TELEMETRY, PLANT_STATUS],
                   [command(i) for i in uavs] + [agent_status(i) for i in uavs]),
         "monitor": ([], [TELEMETRY, PLANT_STATUS] + [diagnostics(i) for i in uavs] + [agent_status(i) for i in uavs]),
+        # hfc_topic (list, echo, hz): an observer that reads every topic and writes none.
+        "hfc_topic": ([], [f(i) for f in (state, command, error, diagnostics, agent_status) for i in uavs]
+                      + [TELEMETRY, PLANT_STATUS]),
     }
     for i in range(1, n + 1):
         in_neighbours = [j + 1 for j, a in enumerate(adjacency[i - 1]) if a]
@@ -205,7 +209,8 @@ def main():
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    print("wrote credentials for %d participants (plant, monitor, agent-1..agent-%d) to %s" % (n + 2, n, out))
+    print("wrote credentials for %d participants (plant, monitor, agent-1..agent-%d, hfc_topic) to %s" % (
+        n + 3, n, out))
 
 
 if __name__ == "__main__":

@@ -584,7 +584,7 @@ def secure(bin_dir, domain):
         again = subprocess.run([tool, "--config", PAPER, "--out", cred], capture_output=True, text=True)
         check(again.returncode == 2 and "refusing to overwrite" in again.stderr, "second hfc_credentials: %d %s" % (
             again.returncode, again.stderr))
-        names = ["plant", "monitor"] + ["agent-%d" % i for i in range(1, 7)]
+        names = ["plant", "monitor", "hfc_topic"] + ["agent-%d" % i for i in range(1, 7)]
         for key in [os.path.join(cred, "ca.key")] + [os.path.join(cred, n, "key.pem") for n in names]:
             mode = stat.S_IMODE(os.stat(key).st_mode)
             check(mode == 0o600, "%s has mode %o" % (key, mode))
@@ -604,8 +604,9 @@ def secure(bin_dir, domain):
         secure_set = ["--set", "dds.security=" + cred]
         launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", duration, "--transport", "udp", "--out",
                                              os.path.join(tmp, "dds"), "--quiet"] + secure_set)
-        # An observer with credentials (the monitor's identity) waits until the swarm flies, and sees its topics.
-        shutil.copytree(os.path.join(cred, "monitor"), os.path.join(cred, "hfc_topic"))
+        # hfc_topic's observer identity waits until the swarm flies, and sees its topics.
+        obs = open(os.path.join(cred, "hfc_topic", "permissions.xml")).read()
+        check("<publish>" not in obs and len(re.findall(r"<topic>", obs)) == 5 * 6 + 2, "hfc_topic's grants: " + obs)
         base = [topic, "--config", PAPER, "--domain", str(domain), "--transport", "udp"]
         seen = subprocess.run(base + secure_set + ["echo", "hfc/plant/status", "--once", "--timeout", "60"],
                               capture_output=True, text=True, timeout=120)
