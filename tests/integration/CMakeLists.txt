@@ -46,6 +46,7 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(plant_pause 118 900 plant_pause)
   hfc_swarm_test(diverged 121 300 diverged)
   hfc_swarm_test(secure 124 900 secure)
+  hfc_swarm_test(hostile_secure 126 300 hostile_secure)
   # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
   set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
   foreach(netns_case multihost:116 netloss:120 netfaults:119 secure_multihost:125)

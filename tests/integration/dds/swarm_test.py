@@ -20,6 +20,7 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   line_view          without a TTY the monitor prints plain lines, no escape sequences
   secure             DDS Security: a secure UDP flight equals hfc_sim; strangers see nothing; bad credentials
                      are refused at start
+  hostile_secure     the hostile case under DDS Security, hfc_hostile holding an insider's identity
 """
 import json
 import os
@@ -315,17 +316,53 @@ def kill_restart(bin_dir, domain):
                                                                   c["failsafe"], final))
 
 
-def hostile(bin_dir, domain):
+def hostile_identity(cred):
+    """A participant 'hostile' of the swarm's own CA, permitted to write every topic hfc_hostile writes: an
+    insider (a stolen or misused identity), which DDS Security lets through and only hfc's checks stop."""
+    d = os.path.join(cred, "hostile")
+    os.mkdir(d)
+    grants = ["hfc/command/uav%d" % i for i in range(1, 7)] + ["hfc/agent/status/uav1", "hfc/virtual_error/uav1",
+                                                              "hfc/state/uav1"]
+    perms = open(os.path.join(cred, "agent-1", "permissions.xml")).read()
+    perms = re.sub(r'<grant name="agent-1">', '<grant name="hostile">', perms)
+    perms = perms.replace("CN=agent-1,O=hfc", "CN=hostile,O=hfc")
+    perms = re.sub(r"<publish>.*?</publish>", "<publish><topics>%s</topics></publish>" % "".join(
+        "<topic>%s</topic>" % t for t in grants), perms, flags=re.S)
+    perms = re.sub(r"<subscribe>.*?</subscribe>", "<subscribe><topics><topic>hfc/state/uav2</topic></topics></subscribe>",
+                   perms, flags=re.S)
+    open(os.path.join(d, "permissions.xml"), "w").write(perms)
+    open(os.path.join(d, "ext"), "w").write("basicConstraints=CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n")
+    for cmd in (["ecparam", "-name", "prime256v1", "-genkey", "-noout", "-out", "key.pem"],
+                ["req", "-new", "-key", "key.pem", "-subj", "/O=hfc/CN=hostile", "-out", "cert.csr"],
+                ["x509", "-req", "-in", "cert.csr", "-CA", "../ca.pem", "-CAkey", "../ca.key", "-CAcreateserial", "-out",
+                 "cert.pem", "-days", "2", "-sha256", "-extfile", "ext"],
+                ["smime", "-sign", "-text", "-signer", "../ca.pem", "-inkey", "../ca.key", "-in", "permissions.xml",
+                 "-out", "permissions.p7s"]):
+        r = subprocess.run(["openssl"] + cmd, cwd=d, capture_output=True, text=True)
+        check(r.returncode == 0, "openssl %s: %s" % (cmd[0], r.stderr))
+
+
+def hostile(bin_dir, domain, security=None):
     """hfc_hostile publishes NaN/Inf, unknown-UAV, past, future, over-limit and impostor samples at a
-    running swarm: each is rejected and counted, none is integrated (the run still equals hfc_sim's)."""
+    running swarm: each is rejected and counted, none is integrated (the run still equals hfc_sim's).
+    With `security`, on UDP with DDS Security and hfc_hostile holding an identity of the swarm's CA
+    permitted to write those topics: the same rejections, since permissions do not make a sample valid."""
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", "5", "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
-        launch(procs, bin_dir, tmp, domain, ["--config", PAPER, "--duration", "5", "--out", os.path.join(tmp, "dds"),
-                                             "--quiet"])
+        env, transport = None, []
+        if security:
+            cred = os.path.join(tmp, "cred")
+            made = subprocess.run([os.path.join(bin_dir, "hfc_credentials"), "--config", PAPER, "--out", cred],
+                                  capture_output=True, text=True)
+            check(made.returncode == 0, "hfc_credentials: " + made.stderr)
+            hostile_identity(cred)
+            env, transport = dict(os.environ, HFC_DDS_SECURITY=cred), ["--transport", "udp"]
+        procs.start("launch", [os.path.join(bin_dir, "hfc_launch"), "--domain", str(domain), "--config", PAPER,
+                               "--duration", "5", "--out", os.path.join(tmp, "dds"), "--quiet"] + transport, tmp, env)
         tool = procs.start("hostile", [os.path.join(bin_dir, "hfc_hostile"), "--config", PAPER, "--domain", str(domain),
-                                       "--at-step", "2000"], tmp)
+                                       "--at-step", "2000"] + transport, tmp, env)
         codes = procs.wait_all(300)
         out = open(tool.hfc_log).read()
         check(codes["hostile"] == 0 and "sent 11 hostile samples" in out, "hfc_hostile: %s\n%s" % (codes, out[-2000:]))
@@ -342,8 +379,8 @@ def hostile(bin_dir, domain):
         log = open(os.path.join(tmp, "launch.log")).read()
         for agent, what in (("agent-2", "rejected a virtual error"), ("agent-1", "rejected a state sample")):
             check(re.search(r"\[%s *\].*%s" % (agent, what), log), "%s did not report: %s" % (agent, what))
-        print("%d rows equal to hfc_sim (max relative difference %.3g) with 11 hostile samples; plant rejected %s" % (
-            rows, worst, rej))
+        print("%s%d rows equal to hfc_sim (max relative difference %.3g) with 11 hostile samples; plant rejected %s" % (
+            "DDS Security, an insider's identity: " if security else "", rows, worst, rej))
 
 
 def manual_agent(bin_dir, domain):
@@ -700,7 +737,8 @@ def secure(bin_dir, domain):
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
          "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause,
-         "plant_pause": plant_pause, "diverged": diverged, "secure": secure}
+         "plant_pause": plant_pause, "diverged": diverged, "secure": secure,
+         "hostile_secure": lambda bin_dir, domain: hostile(bin_dir, domain, security=True)}
 
 if __name__ == "__main__":
     harness.private_shm()
