@@ -153,17 +153,12 @@ struct MonitorNode::Impl {
       diagnostics.clear();
       dds::take_all(diag_readers[static_cast<size_t>(i)], diagnostics);
       for (const msg::AgentDiagnosticsBatch& b : diagnostics) {
-        // Only UAV i's agent may write UAV i's diagnostics topic (DDS Security): a batch claiming another
-        // UAV is a buggy or hostile writer's, and is not recorded.
-        if (b.uav_id() != i + 1) {
-          if (foreign_batches++ < 10)
-            log->warn("ignored a diagnostics batch claiming UAV {} on UAV {}'s diagnostics topic", b.uav_id(), i + 1);
-          continue;
-        }
         if (!b.steps().empty())
           log->debug("diagnostics of UAV {}: steps {}..{}", b.uav_id(), b.steps().front().step(),
                      b.steps().back().step());
-        for (const msg::AgentDiagnostics& d : b.steps()) a.on_diagnostics(b.uav_id(), d.step(), controller_side(d));
+        for (const msg::AgentDiagnostics& d : b.steps())
+          if (!a.on_diagnostics(i + 1, b.uav_id(), d.step(), controller_side(d)) && a.foreign_diagnostics() <= 10)
+            log->warn("ignored diagnostics claiming UAV {} on UAV {}'s diagnostics topic", b.uav_id(), i + 1);
       }
     }
     plant_statuses.clear();
@@ -342,7 +337,7 @@ struct MonitorNode::Impl {
   std::vector<msg::AgentStatus> agent_statuses;
   SwarmStatus status;
   std::vector<double> trend;               // formation error every kTrendPeriod of flight
-  std::uint64_t held = 0, misses = 0, foreign_batches = 0;
+  std::uint64_t held = 0, misses = 0;
   double step_rate = 0.0;
   std::vector<UavRecord> records;
 };

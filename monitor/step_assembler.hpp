@@ -84,6 +84,18 @@ class StepAssembler {
 
   void on_telemetry(TelemetryStep t);
   void on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c);
+  /// The same, from UAV `topic_uav`'s diagnostics topic, which only that UAV's agent may write (DDS
+  /// Security): diagnostics claiming another UAV are a buggy or hostile writer's, ignored and counted in
+  /// foreign_diagnostics().  False when ignored.
+  bool on_diagnostics(int topic_uav, int uav_id, std::int64_t step, const ControllerSide& c) {
+    if (topic_uav != uav_id) {
+      ++foreign_;
+      return false;
+    }
+    on_diagnostics(uav_id, step, c);
+    return true;
+  }
+  std::uint64_t foreign_diagnostics() const { return foreign_; }
   /// The plant's status (phase; the step it is at; its message, e.g. "diverged").
   void on_plant(PlantPhase phase, std::int64_t step, const std::string& message, Seconds now);
   /// An agent's status phase (the end waits for every agent's final one).
@@ -122,7 +134,7 @@ class StepAssembler {
   Stage stage_ = Stage::kRecording;
   std::map<std::int64_t, Pending> pending_;
   std::int64_t next_ = 0;
-  std::uint64_t recorded_ = 0, partial_steps_ = 0;
+  std::uint64_t recorded_ = 0, partial_steps_ = 0, foreign_ = 0;
   std::vector<std::pair<std::int64_t, std::int64_t>> gaps_, partial_ranges_;
   Seconds last_poll_, progress_at_;
   std::optional<Seconds> first_at_, ended_at_, final_wait_since_;

@@ -68,6 +68,22 @@ TEST_F(StepAssemblerTest, HandsOutCompleteStepsInOrderWhateverOrderTheyCameIn) {
   EXPECT_EQ(a.next_step(), 2);
 }
 
+TEST_F(StepAssemblerTest, DiagnosticsClaimingAnotherUavThanTheirTopicsCompleteNothing) {
+  a.on_telemetry(telemetry(0));
+  for (int i = 1; i <= kN; ++i) {
+    if (i != 2) {
+      EXPECT_TRUE(a.on_diagnostics(i, i, 0, diag(0, i)));
+    }
+  }
+  EXPECT_FALSE(a.on_diagnostics(3, 2, 0, diag(0, 2)));  // UAV 2's, on UAV 3's topic
+  EXPECT_EQ(a.foreign_diagnostics(), 1u);
+  EXPECT_TRUE(a.poll(now).steps.empty());  // step 0 still lacks UAV 2's own diagnostics
+  EXPECT_TRUE(a.on_diagnostics(2, 2, 0, diag(0, 2)));
+  const auto r = a.poll(now);
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.steps[0].diag[1]->thrust, 200.0);
+}
+
 TEST_F(StepAssemblerTest, AStepIsCompleteWithoutTheDiagnosticsOfALostAgent) {
   a.on_telemetry(telemetry(0, {0, 1, 0}));
   a.on_diagnostics(1, 0, diag(0, 1));
