@@ -156,6 +156,29 @@ FormationLayout make_formation(const GeneratorParams& p) {
     throw GeneratorError("--spacing", "the " + std::string(formation_name(p.formation)) + " formation puts two references " +
                                           sig(closest, 6) + " m apart, under --min-separation " +
                                           num(p.min_separation) + " m; raise --spacing");
+
+  // The speed along the circle, and Eq (18)'s room for it (the header's first limit).
+  const double base_speed = std::abs(p.base_radius * p.base_omega);
+  const double speed = p.speed.value_or(base_speed);
+  if (!(speed >= 0.0) || !std::isfinite(speed))
+    throw GeneratorError("--speed", "must be >= 0 m/s, got " + num(speed));
+  const double direction = p.base_omega < 0.0 ? -1.0 : 1.0;
+  if (f.radius > 0.0) {
+    f.omega = direction * speed / f.radius;
+  } else {
+    if (p.speed && speed > 0.0)
+      throw GeneratorError("--speed", "the formation's centre does not move on a circle of --radius 0");
+    f.omega = p.base_omega;
+  }
+  const double accel = f.radius * f.omega * f.omega;
+  const double limit = kMaxReferenceAccelShare * p.tau_u;
+  if (accel > limit) {
+    const double max_speed = std::sqrt(limit * f.radius);
+    throw GeneratorError("--speed", "references at " + sig(speed, 4) + " m/s on a circle of r = " + sig(f.radius, 4) +
+                                        " m accelerate at r w^2 = " + sig(accel, 4) + " m/s^2, more than " +
+                                        num(kMaxReferenceAccelShare) + " of the virtual agent's tau_u = " +
+                                        num(p.tau_u) + " m/s^2 (Eq 18); at most " + sig(max_speed, 4) + " m/s");
+  }
   return f;
 }
 
@@ -334,8 +357,17 @@ std::string to_yaml(const GeneratedScenario& g, const YamlHeader& h) {
   o << "  pinning: [";
   for (int i = 0; i < n; ++i) o << (i ? ", " : "") << num(g.pinning(i));
   o << "]\n\n";
-  o << "# Eq (46) + formation_offset d_i; omega, z0, climb_rate and yaw from the base.\n"
-    << "reference:\n  radius: " << num(g.layout.radius) << "\n  phase_step_deg: " << num(g.layout.phase_step_deg) << "\n\n";
+  const double speed = std::abs(g.layout.radius * g.layout.omega);
+  o << "# Eq (46) + formation_offset d_i, at " << sig(speed, 6) << " m/s along the circle (r w^2 = "
+    << sig(g.layout.radius * g.layout.omega * g.layout.omega, 4) << " m/s^2, at most " << num(kMaxReferenceAccelShare)
+    << " tau_u); z0, climb_rate and yaw from the base.\n"
+    << "reference:\n  radius: " << num(g.layout.radius) << "\n  omega: " << num(g.layout.omega)
+    << "\n  phase_step_deg: " << num(g.layout.phase_step_deg) << "\n\n";
+  if (p.base_identity_activation) {
+    o << "# The identity activation's adaptation mode rises with ||[x; v]|| (docs/deviations.md, item 6); norm_capped\n"
+      << "# equals it while ||[x; v]|| <= phi_max and bounds it beyond.\n"
+      << "observer:\n  activation: norm_capped\n  phi_max: " << num(p.phi_max) << "\n\n";
+  }
   o << "uavs:\n";
   for (int i = 0; i < n; ++i) {
     const AirframeParams& a = g.airframes[static_cast<size_t>(i)];

@@ -11,8 +11,18 @@
 //           `spacing` apart; N = 6 and spacing 3 m is the paper's formation exactly;
 //   grid, line, wedge: dphi = 0, so every UAV shares one point of the circle of radius `radius`, and the
 //           offsets d_i (spacing apart, centred on that point) give the shape, translated rigidly.
+// The formation flies at a chosen speed along its circle (w = speed / r; default the base's r w, the
+// paper's 0.24 m/s), and two limits of the paper's laws decide what a larger formation may be
+// (docs/tools.md, "What a generated formation can fly"):
+//   - Eq (18) saturates the virtual agent's input at tau_u per axis, and its nominal law feeds the
+//     reference acceleration r w^2 forward, so r w^2 must leave most of tau_u to the feedback: the
+//     generator refuses r w^2 > kMaxReferenceAccelShare tau_u;
+//   - the identity activation's NN adaptation mode runs at sqrt(eta1 ||[x; v]||^2), which rises with the
+//     distance from the origin (docs/deviations.md, item 6), so a base with the identity activation gets
+//     norm_capped with the base's phi_max, which equals the identity while ||[x; v]|| <= phi_max.
 // World frame, z up.
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -57,11 +67,26 @@ struct GeneratorParams {
   double initial_spread = 2.0;                      ///< [m] initial xy within this of x^d_i(0), >= 0
   double min_separation = 0.5;                      ///< [m] between any two initial positions, >= 0
   std::uint64_t seed = 1;
+  /// [m/s] of the references along the circle (w = speed / r), >= 0; unset: the base's r w.
+  std::optional<double> speed;
+  // From the base scenario:
+  double base_radius = 3.0;                         ///< its reference.radius r [m]
+  double base_omega = 0.08;                         ///< its reference.omega w [rad/s]
+  double tau_u = 0.19;                              ///< its virtual_agent.tau_u, Eq (18) [m/s^2]
+  bool base_identity_activation = true;             ///< its observer.activation is the identity
+  double phi_max = 14.0;                            ///< its observer.phi_max
 };
+
+/// The largest share of Eq (18)'s tau_u that the reference acceleration r w^2 may take.  Measured with
+/// 100 UAVs on a 47.8 m circle (docs/tools.md): the formation error is below 0.01 m from 19 s at a share
+/// of 0.006 (the paper's speed), 62 s at 0.2, 71 s at 0.25, 85 s at 0.31 and 102 s at 0.4; at 0.5 it is
+/// 3.5 m at 120 s, and at 0.78 1,400 m: the virtual agents cannot follow.
+inline constexpr double kMaxReferenceAccelShare = 0.25;
 
 /// The reference of every UAV (Eq 46 + d_i): r, dphi and the offsets.
 struct FormationLayout {
   double radius = 3.0;              ///< r [m]
+  double omega = 0.08;              ///< w [rad/s]
   double phase_step_deg = 60.0;     ///< dphi [deg]
   std::vector<Vec3> offsets;        ///< d_i [m], N of them
   /// x^d_i(0) [m] for each UAV: [r cos((i-1) dphi), r sin((i-1) dphi), 0] + d_i (z0 left out).
@@ -75,7 +100,8 @@ std::mt19937_64 stream(std::uint64_t seed, std::uint64_t part);
 double uniform01(std::mt19937_64& rng);
 int uniform_int(std::mt19937_64& rng, int n);
 
-/// Throws GeneratorError (--uavs, --spacing, --radius, --min-separation) for a layout that cannot be.
+/// Throws GeneratorError (--uavs, --spacing, --radius, --min-separation, --speed) for a layout that cannot
+/// be, or whose reference acceleration r w^2 exceeds kMaxReferenceAccelShare tau_u.
 FormationLayout make_formation(const GeneratorParams& p);
 
 /// a_ij = 1 iff UAV i receives from UAV j.  `positions`: where k-nearest measures distance (the references

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   std::string formation = "circle", graph = "directed-ring", airframes = "base", pinning = "all";
   std::string out = "-", base = "config/paper.yaml", name;
   std::optional<int> k, degree;
-  std::optional<double> radius, airframe_spread;
+  std::optional<double> radius, airframe_spread, speed;
   bool overwrite = false;
   app.add_option("--uavs,-n", p.uavs, "number of UAVs N, 2..1000")->required();
   app.add_option("--formation", formation,
@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--spacing", p.spacing, "[m] between neighbouring references")->capture_default_str();
   app.add_option("--radius", radius, "[m] radius of the circle the centre of a grid, line or wedge flies (default 3, the paper's)");
+  app.add_option("--speed", speed,
+                 "[m/s] of the references along their circle, w = speed / r (default the base's r w: 0.24, the paper's); "
+                 "refused if r w^2 exceeds 1/4 of the virtual agent's tau_u");
   app.add_option("--graph", graph,
                  "directed-ring (UAV i hears UAV i-1), bidirectional-ring, knn (each UAV hears its --k nearest "
                  "references), random (strongly connected, every UAV hears --degree others; seeded)")
@@ -115,7 +118,15 @@ int main(int argc, char** argv) {
 
     // The airframes come from the base scenario (config/paper.yaml: Table 2), loaded as strictly as any.
     if (!fs::is_regular_file(base)) throw ConfigError({"--base: " + base + " is not a file"});
-    for (const hfc::UavConfig& u : hfc::load_scenario(base).uavs) p.base_airframes.push_back(u.airframe);
+    // So do the reference's speed and the limits of what a formation can fly (scenario_generator.hpp).
+    const hfc::Scenario b = hfc::load_scenario(base);
+    for (const hfc::UavConfig& u : b.uavs) p.base_airframes.push_back(u.airframe);
+    p.base_radius = b.reference.radius;
+    p.base_omega = b.reference.omega;
+    p.tau_u = b.virtual_agent.tau_u;
+    p.base_identity_activation = b.observer.activation == hfc::agents::NeuralObserver::Activation::kIdentity;
+    p.phi_max = b.observer.phi_max;
+    p.speed = speed;
 
     hfc::tools::GeneratedScenario g;
     try {

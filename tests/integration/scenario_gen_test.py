@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """hfc_scenario as a user runs it, with hfc_sim reading what it writes (docs/tools.md).
 
-usage: scenario_gen_test.py BIN_DIR SOURCE_DIR [CASE ...]     (cases: load, repeat, refuse, settle, rate)
+usage: scenario_gen_test.py BIN_DIR SOURCE_DIR [CASE ...]     (cases: load, repeat, refuse, settle, large, rate)
 
   - load:   N = 6, 12, 25 for every graph kind (and every formation at N = 12): each file is flown 1 s by
             hfc_sim (the strict loader, Lemma 1, the whole loop), has N UAVs, and its header holds the exact
@@ -10,6 +10,10 @@ usage: scenario_gen_test.py BIN_DIR SOURCE_DIR [CASE ...]     (cases: load, repe
   - refuse: impossible parameters exit 2 with one line `hfc_scenario: --option: reason`, and write nothing;
   - settle: a generated N = 12 scenario (circle, knn k = 2, Table 2 spread 5 %) flown SETTLE_S s: it settles
             below 0.1 m by 20 s and its formation error bound over the last 10 s is under 0.01 m (printed);
+  - large:  the default 100-UAV circle (3 m apart, so r = 47.75 m, at the paper's 0.24 m/s; the norm-capped
+            activation) flown LARGE_S s at t_step 1 ms and 2 ms: each is below 0.01 m by 25 s and its bound over
+            the last 10 s is under 0.01 m (before the generator kept the speed and capped the activation, this
+            flight diverged at 31.2 s);
   - rate:   hfc_sim's steps/s for a generated N = 100 scenario at 1 ms, 5 s of flight (printed, not judged).
 """
 import json
@@ -19,15 +23,18 @@ import sys
 import tempfile
 
 BIN, SRC = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-CASES = sys.argv[3:] or ["load", "repeat", "refuse", "settle", "rate"]
+CASES = sys.argv[3:] or ["load", "repeat", "refuse", "settle", "large", "rate"]
 GEN = os.path.join(BIN, "hfc_scenario")
 SIM = os.path.join(BIN, "hfc_sim")
 PAPER = os.path.join(SRC, "config", "paper.yaml")
 GRAPHS = [["--graph", "directed-ring"], ["--graph", "bidirectional-ring"], ["--graph", "knn", "--k", "3"],
           ["--graph", "random", "--degree", "2"]]
-# Measured: the N = 12 scenario of case_settle is below 0.1 m from t = 14.7 s and below 0.01 m from t = 16.1 s, and
-# its bound over 20..30 s is 1.7e-4 m (0.44 s of wall time); 30 s leaves a 10 s window after settling.
+# Measured: the N = 12 scenario of case_settle is below 0.1 m from t = 12.8 s and below 0.01 m from t = 15.0 s, and
+# its bound over 20..30 s is 1.6e-4 m (0.4 s of wall time); 30 s leaves a 10 s window after settling.
 SETTLE_S = 30.0
+# Measured: the 100-UAV circle of case_large is below 0.01 m from t = 19.3 s at 1 ms, and its bound over 20..35 s
+# is about 4e-4 m; at t_step 5 ms it does not settle (64 m at 120 s), so 2 ms is the coarsest step it is checked at.
+LARGE_S = 35.0
 
 
 class Fail(Exception):
@@ -128,6 +135,9 @@ def case_refuse(tmp):
         (["-n", "6", "--airframe-spread", "0.1"], "--airframe-spread: only with --airframes spread"),
         (["-n", "6", "--airframes", "spread", "--airframe-spread", "0.7"], "--airframe-spread: must be in [0, 0.5)"),
         (["-n", "6", "--base", os.path.join(tmp, "nowhere.yaml")], "--base: "),
+        (["-n", "100", "--speed", "2"], "--speed: references at 2 m/s on a circle of r = 47.75 m accelerate at r w^2 = "
+                                        "0.08376 m/s^2, more than 0.25 of the virtual agent's tau_u = 0.19 m/s^2 (Eq 18)"),
+        (["-n", "9", "--formation", "grid", "--radius", "0", "--speed", "1"], "--speed: the formation's centre does not move"),
     ]
     for args, expected in cases:
         out = os.path.join(tmp, "refused.yaml")
@@ -158,10 +168,28 @@ def case_settle(tmp):
     check(bound < 0.01, "N = 12 formation error bound over the last 10 s is %.4g m, expected < 0.01 m" % bound)
 
 
+def case_large(tmp):
+    path = os.path.join(tmp, "n100_circle.yaml")
+    generate(path, ["-n", "100", "--graph", "bidirectional-ring"])
+    with open(path) as f:
+        text = f.read()
+    check("  omega: 0.005025721452500527\n" in text and "activation: norm_capped" in text,
+          "the 100-UAV circle is not at 0.24 m/s with the capped activation:\n" + text[text.index("reference:"):][:300])
+    for t_step in ("0.001", "0.002"):
+        s = fly(path, os.path.join(tmp, "n100_circle_" + t_step), LARGE_S,
+                ["--t-step", t_step, "--set", "simulation.bound_window=10"])
+        settle, bound = s["settle_time_s"]["0.01"], s["bounds"]["formation_error"]
+        print("large: N = 100 circle (r = 47.75 m, 0.24 m/s, bidirectional ring), t_step %s s, flown %.0f s in %.1f s: "
+              "below 0.01 m from t = %s s; bound over the last 10 s %.4g m" % (t_step, LARGE_S, s["wall_time_s"], settle, bound))
+        check(s["completed"] and not s["diverged"], "t_step %s: %s" % (t_step, s["stop_detail"]))
+        check(settle is not None and settle < 25.0, "t_step %s: not below 0.01 m by 25 s (settle_time_s %s)" % (t_step, settle))
+        check(bound < 0.01, "t_step %s: bound over the last 10 s %.4g m, expected < 0.01 m" % (t_step, bound))
+
+
 def case_rate(tmp):
     path = os.path.join(tmp, "n100.yaml")
     # A grid whose centre flies the paper's circle (measured: below 0.1 m from t = 11.1 s, bound 5.6e-4 m over
-    # 50..60 s).  A circle of 100 at 2 m would have r = 31.8 m and a 2.5 m/s reference, and fails (576 m at 30 s).
+    # 50..60 s).
     generate(path, ["-n", "100", "--formation", "grid", "--spacing", "1.5", "--initial-spread", "1", "--graph", "knn",
                     "--k", "3", "--seed", "1"])
     s = fly(path, os.path.join(tmp, "n100"), 5.0)

@@ -227,6 +227,62 @@ TEST(ScenarioGenerator, YamlIsTheSameForTheSameSeedAndNamesEveryChoice) {
   EXPECT_NE(a.substr(a.find("schema:")), b.substr(b.find("schema:")));
 }
 
+TEST(ScenarioGenerator, LargerCirclesFlyAtTheBasesSpeedNotItsAngularRate) {
+  // Given the paper's base (r = 3 m, w = 0.08 rad/s: 0.24 m/s) and 100 UAVs 3 m apart (r = 47.75 m)
+  const FormationLayout f = make_formation(params(100));
+  // Then w = 0.24 / r, so r w^2 = 0.0012 m/s^2; at the base's w it would be 0.31, beyond tau_u = 0.19
+  EXPECT_NEAR(f.radius * f.omega, 0.24, 1e-12);
+  EXPECT_NEAR(f.radius * f.omega * f.omega, 0.24 * 0.24 / f.radius, 1e-15);
+  // And N = 6 keeps the paper's w exactly
+  EXPECT_NEAR(make_formation(params(6)).omega, 0.08, 1e-15);
+  // And a base turning the other way keeps its direction
+  GeneratorParams cw = params(100);
+  cw.base_omega = -0.08;
+  EXPECT_NEAR(make_formation(cw).omega, -f.omega, 1e-15);
+}
+
+TEST(ScenarioGenerator, RefusesAReferenceAccelerationThatLeavesEq18TooLittleRoom) {
+  // Given 100 UAVs on r = 47.75 m and tau_u = 0.19 m/s^2: the limit is r w^2 <= 0.25 tau_u, so
+  // speed <= sqrt(0.0475 r) = 1.506 m/s
+  GeneratorParams p = params(100);
+  p.speed = 1.50;
+  EXPECT_NO_THROW(make_formation(p));
+  p.speed = 1.52;
+  EXPECT_THAT(refusal([&] { make_formation(p); }),
+              HasSubstr("--speed: references at 1.52 m/s on a circle of r = 47.75 m accelerate at r w^2 = 0.04838 m/s^2, "
+                        "more than 0.25 of the virtual agent's tau_u = 0.19 m/s^2 (Eq 18); at most 1.506 m/s"));
+  // And the paper's own w on that circle (3.82 m/s) is refused without --speed when the base says so
+  GeneratorParams fast = params(100);
+  fast.base_radius = 47.75433781364644;
+  EXPECT_THAT(refusal([&] { make_formation(fast); }), HasSubstr("--speed: references at 3.82 m/s"));
+  // And a smaller tau_u lowers the limit
+  p.speed = 1.0;
+  p.tau_u = 0.05;
+  EXPECT_THAT(refusal([&] { make_formation(p); }), HasSubstr("at most 0.7726 m/s"));
+  // And speed must be a speed; a centre at rest cannot be given one
+  p.speed = -1.0;
+  EXPECT_THAT(refusal([&] { make_formation(p); }), HasSubstr("--speed: must be >= 0 m/s"));
+  GeneratorParams still = params(9, FormationKind::kGrid);
+  still.radius = 0.0;
+  EXPECT_NEAR(make_formation(still).omega, 0.08, 1e-15);
+  still.speed = 0.5;
+  EXPECT_THAT(refusal([&] { make_formation(still); }), HasSubstr("--speed: the formation's centre does not move"));
+}
+
+TEST(ScenarioGenerator, YamlWritesTheSpeedsAngularRateAndCapsAnIdentityActivation) {
+  const YamlHeader h{"hfc_scenario -n 100", "g100", "../config/paper.yaml"};
+  GeneratorParams p = params(100);
+  p.phi_max = 12.5;
+  const std::string a = to_yaml(generate(p), h);
+  EXPECT_THAT(a, HasSubstr("reference:\n  radius: 47.75433781364644\n  omega: 0.005025721452500527\n  phase_step_deg: 3.6\n"));
+  EXPECT_THAT(a, HasSubstr("at 0.24 m/s along the circle (r w^2 = 0.001206 m/s^2"));
+  // The base's phi_max, with the cap that equals the identity below it
+  EXPECT_THAT(a, HasSubstr("observer:\n  activation: norm_capped\n  phi_max: 12.5\n"));
+  // A base that chose its activation keeps it
+  p.base_identity_activation = false;
+  EXPECT_THAT(to_yaml(generate(p), h), testing::Not(HasSubstr("observer:")));
+}
+
 TEST(ScenarioGenerator, StreamsAreSeparatePerPart) {
   // Changing the graph does not move the initial positions: each part draws from its own stream
   GeneratorParams p = params(12, FormationKind::kCircle, GraphKind::kRandom);
