@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -41,7 +42,10 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       : s(scenario),
         opt(options),
         logger_(std::move(logger)),
-        participant(scenario.dds, scenario.size(), "agent-" + std::to_string(options.uav_id)),
+        own(options.shared ? std::nullopt
+                           : std::make_optional<dds::Participant>(scenario.dds, scenario.size(),
+                                                                  "agent-" + std::to_string(options.uav_id))),
+        participant(options.shared ? *options.shared : *own),
         neighbours(scenario.graph->in_neighbours(options.uav_id - 1)),
         edge_flags(neighbours.size()),
         diag_batch(RecordBatch::steps_for(sizeof(msg::AgentDiagnostics)), kDiagnosticsMaxAge) {
@@ -68,12 +72,21 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     machine.emplace(scenario, p, *this, dds::monotonic_now());
     // Samples are handled in the listener's own thread: the protocol runs there, under `mutex`, and a
     // state answered there costs no wake-up of the main thread (which keeps the timers).  Fast DDS
-    // calls the listener with the reader's mutex held: the reader is taken before `mutex`, and nothing
-    // holding `mutex` takes from a reader.
+    // calls the listener with the reader's mutex held, so the main thread takes from its readers without
+    // `mutex`, and the listener never waits for `mutex` (it takes its reader under it): the agents of a
+    // container share one participant, so one receive thread serves them all, and the main thread may
+    // hold `mutex` in a write that needs that thread to drain the participant's SHM port (100 agents of
+    // one process deadlocked so after the first step).  When `mutex` is busy, the main thread is woken
+    // and takes the samples itself, as it does on every pass.
     listener.data = [this](fdds::DataReader* r) {
+      std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
+      if (!lock.owns_lock()) {
+        waker.wake();
+        return;
+      }
+      // The listener holds this reader's mutex already, and waits for nothing else while taking.
       AgentDrain in;
       take(r, in);
-      std::lock_guard<std::mutex> lock(mutex);
       feed(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
     };
@@ -89,7 +102,13 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
 
   ~Impl() override {
     dds::stop_listening(all_readers());
-    participant.close();
+    if (own) {
+      own->close();
+      return;
+    }
+    // A shared participant: only this agent's endpoints go (a callback in progress finishes first).
+    for (fdds::DataReader* r : all_readers()) participant.remove(r);
+    for (fdds::DataWriter* w : {command_writer, error_writer, diag_writer, status_writer}) participant.remove(w);
   }
 
   std::vector<fdds::DataReader*> all_readers() {
@@ -237,6 +256,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       if (r.outcome == AgentLockstep::Outcome::kRebuild) return AgentNode::kRebuild;
       if (r.outcome == AgentLockstep::Outcome::kExit) return finish(r.exit_code);
       if (stop) return kExitInterrupted;
+      if (opt.rebuild_all && opt.rebuild_all->load(std::memory_order_acquire)) return AgentNode::kRebuild;
       waker.wait_until(wake_at);
     }
   }
@@ -254,7 +274,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   const Scenario& s;
   Options opt;
   std::shared_ptr<spdlog::logger> logger_;
-  dds::Participant participant;
+  std::optional<dds::Participant> own;  // a participant of its own, unless shared
+  dds::Participant& participant;
   std::vector<InNeighbour> neighbours;
   std::optional<AgentLockstep> machine;
 

@@ -14,6 +14,10 @@
 #include "agents/rebuild_policy.hpp"
 #include "scenario/scenario.hpp"
 
+namespace hfc::dds {
+class Participant;
+}
+
 namespace hfc::agents {
 
 class AgentNode {
@@ -22,6 +26,12 @@ class AgentNode {
     int uav_id = 1;              ///< 1-based
     bool expect_monitor = true;  ///< wait for a monitor to match before READY, and publish diagnostics
     bool rebuilt = false;        ///< replaces a node that was cut off: its start-up timeouts ask for another
+    /// An agent container's participant, which this node shares with the container's other agents and
+    /// does not own (its own endpoints only); null: a participant of its own, named agent-<uav_id>.
+    dds::Participant* shared = nullptr;
+    /// Set by the container when one of its agents was cut off: run() then ends with kRebuild, so that
+    /// the shared participant can be rebuilt.  Null: never.
+    const std::atomic<bool>* rebuild_all = nullptr;
   };
 
   /// Creates every DDS entity; throws std::runtime_error naming what failed.
@@ -32,7 +42,7 @@ class AgentNode {
   static constexpr int kRebuild = -1;
 
   /// Runs until the plant's final step (0), a stop request (130), a failure (1, or 4 for a timeout) or
-  /// a cut-off (kRebuild).
+  /// a cut-off (kRebuild, also when options.rebuild_all is set).
   int run(const std::atomic<bool>& stop);
 
   /// Control steps this node has run.

@@ -23,6 +23,7 @@
 #include "app/process_main.hpp"
 #include "app/realtime_scheduling.hpp"
 #include "common/end_of_run.hpp"
+#include "common/security_files.hpp"
 #include "common/uav_list.hpp"
 #include "monitor/run_directory.hpp"
 #include "launch/child_process.hpp"
@@ -148,19 +149,18 @@ int main(int argc, char** argv) {
       if (want_plant) names.push_back("plant");
       if (want_monitor) names.push_back("monitor");
       for (int id : agents) names.push_back("agent-" + std::to_string(id));
-      for (const std::string& name : names)
-        for (const std::filesystem::path& f :
-             {std::filesystem::path(security) / "ca.pem", std::filesystem::path(security) / "governance.p7s",
-              std::filesystem::path(security) / name / "cert.pem", std::filesystem::path(security) / name / "key.pem",
-              std::filesystem::path(security) / name / "permissions.p7s"}) {
+      for (const std::string& name : names) {
+        const hfc::SecurityFiles files = hfc::security_files(security, name);  // all() points into it
+        for (const std::string* f : files.all()) {
           std::error_code ec;
-          if (!std::filesystem::is_regular_file(f, ec) || access(f.c_str(), R_OK) != 0) {
+          if (!std::filesystem::is_regular_file(*f, ec) || access(f->c_str(), R_OK) != 0) {
             log->error("DDS Security (dds.security / HFC_DDS_SECURITY = {}): {} for participant '{}': {} "
-                       "(hfc_credentials makes a swarm's credentials); nothing started", security, f.string(), name,
-                       std::filesystem::exists(f, ec) ? "not a readable file" : "no such file");
+                       "(hfc_credentials makes a swarm's credentials); nothing started", security, *f, name,
+                       std::filesystem::exists(*f, ec) ? "not a readable file" : "no such file");
             return hfc::app::kFailure;
           }
         }
+      }
     }
 
     // The same options for every child, exactly as the user typed them (the children load and check

@@ -26,6 +26,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
 #include "common/discovery_servers.hpp"
+#include "common/security_files.hpp"
 #include "common/shm_ports.hpp"
 
 namespace hfc::dds {
@@ -63,17 +64,12 @@ std::string env_or(const char* name, const std::string& fallback) {
   return v && *v ? std::string(v) : fallback;
 }
 
-/// The credential files of participant `name` in `dir` (tools/hfc_credentials.py's layout), each checked
-/// to be a readable file; throws naming the file and the reason.
-struct Credentials {
-  std::string ca, governance, cert, key, permissions;
-};
-Credentials credentials(const std::string& dir, const std::string& name) {
+/// The credential files of participant `name` in `dir` (common/security_files.hpp), each checked to be a
+/// readable file; throws naming the file and the reason.
+SecurityFiles credentials(const std::string& dir, const std::string& name) {
   namespace fs = std::filesystem;
-  const fs::path d(dir), own = fs::path(dir) / name;
-  Credentials c{(d / "ca.pem").string(), (d / "governance.p7s").string(), (own / "cert.pem").string(),
-                (own / "key.pem").string(), (own / "permissions.p7s").string()};
-  for (const std::string* f : {&c.ca, &c.governance, &c.cert, &c.key, &c.permissions}) {
+  const SecurityFiles c = security_files(dir, name);
+  for (const std::string* f : c.all()) {
     std::error_code ec;
     if (!fs::is_regular_file(*f, ec))
       throw std::runtime_error("DDS Security (dds.security / HFC_DDS_SECURITY = " + dir + "): " + *f +
@@ -88,7 +84,7 @@ Credentials credentials(const std::string& dir, const std::string& name) {
 }
 
 /// Turns on DDS Security's builtin plugins for `qos` with participant `name`'s credentials.
-void enable_security(fdds::DomainParticipantQos& qos, const Credentials& c) {
+void enable_security(fdds::DomainParticipantQos& qos, const SecurityFiles& c) {
   auto& p = qos.properties().properties();
   const auto uri = [](const std::string& f) { return "file://" + std::filesystem::absolute(f).string(); };
   p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
@@ -221,6 +217,8 @@ std::string participant_profile(const DdsConfig& cfg) { return "hfc_" + cfg.tran
 
 std::string bound_address(const DdsConfig& cfg) { return env_or("HFC_DDS_ADDRESS", cfg.address); }
 
+std::string security_dir(const DdsConfig& cfg) { return env_or("HFC_DDS_SECURITY", cfg.security); }
+
 bool interface_up(const DdsConfig& cfg) {
   if (cfg.transport != "udp") return true;
   const std::string address = bound_address(cfg);
@@ -280,6 +278,10 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
     if (auto udp = std::dynamic_pointer_cast<UDPv4TransportDescriptor>(t))
       udp->maxInitialPeersRange = std::max(udp->maxInitialPeersRange, range);
   qos.name(name);
+  // Send buffers that grow on demand: Fast DDS 2.9.1 preallocates 2 + one per receive thread and makes
+  // any further sender wait for one.  100 agents of one container sharing this participant then all
+  // waited in SendBuffersManager::get_buffer after the first step, for good (seen with gdb).
+  qos.allocation().send_buffers.dynamic = true;
   // One participant at a time per process (an agent container makes several, in threads): an SHM
   // participant id is chosen as one whose port files do not exist yet, and they exist once it is created.
   static std::mutex creating;
@@ -310,7 +312,7 @@ Participant::Participant(const DdsConfig& cfg, int swarm_size, const std::string
   }
   const auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
   lease_ = static_cast<double>(lease.seconds) + 1e-9 * static_cast<double>(lease.nanosec);
-  const std::string security = env_or("HFC_DDS_SECURITY", cfg.security);
+  const std::string security = security_dir(cfg);
   if (!security.empty()) {
     if (cfg.transport != "udp") throw std::runtime_error(std::string("DDS Security (HFC_DDS_SECURITY) ") + kSecurityNeedsUdp);
     enable_security(qos, credentials(security, name));
@@ -347,6 +349,16 @@ void Participant::close() {
   topics_.clear();
 }
 
+void Participant::remove(fdds::DataReader* reader) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (participant_ && reader) subscriber_->delete_datareader(reader);
+}
+
+void Participant::remove(fdds::DataWriter* writer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (participant_ && writer) publisher_->delete_datawriter(writer);
+}
+
 fdds::Topic* Participant::topic(const std::string& name, const std::string& type) {
   auto it = topics_.find(name);
   if (it != topics_.end()) return it->second;
@@ -358,6 +370,7 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
 
 fdds::DataWriter* Participant::make_writer(const std::string& topic_name, const std::string& type,
                                            const std::string& profile, fdds::DataWriterListener* listener) {
+  std::lock_guard<std::mutex> lock(mutex_);
   fdds::DataWriter* w = publisher_->create_datawriter_with_profile(topic(topic_name, type), profile, listener);
   if (!w && secure_)
     throw std::runtime_error("cannot create a DDS writer on " + topic_name + ": DDS Security's permissions of this "
@@ -368,6 +381,7 @@ fdds::DataWriter* Participant::make_writer(const std::string& topic_name, const 
 
 fdds::DataReader* Participant::make_reader(const std::string& topic_name, const std::string& type,
                                            const std::string& profile, fdds::DataReaderListener* listener) {
+  std::lock_guard<std::mutex> lock(mutex_);
   fdds::DataReader* r = subscriber_->create_datareader_with_profile(topic(topic_name, type), profile, listener);
   if (!r && secure_)
     throw std::runtime_error("cannot create a DDS reader on " + topic_name + ": DDS Security's permissions of this "

@@ -3,10 +3,12 @@
 // named in the scenario's dds section.  The constructor refuses (throws std::runtime_error with the
 // reason) any participant profile that could leave loopback: builtin transports on, a UDP transport
 // without an interface whitelist, or a multicast locator.  Readers and writers are created from
-// endpoint profiles by name, so QoS lives in config/dds/*.xml and not in code.
+// endpoint profiles by name, so QoS lives in config/dds/*.xml and not in code.  Several threads may create
+// and remove endpoints at once: the agents of a container share one participant (agents/main.cpp).
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -39,6 +41,9 @@ inline constexpr std::uint32_t kLoopbackMessageSize = 65000;
 /// The UDP address this process binds to: env HFC_DDS_ADDRESS, else dds.address.
 std::string bound_address(const DdsConfig& cfg);
 
+/// DDS Security's credentials directory: env HFC_DDS_SECURITY, else dds.security; empty: no security.
+std::string security_dir(const DdsConfig& cfg);
+
 /// Whether a participant could communicate now: on UDP, an interface that is up and running carries
 /// bound_address(cfg).  Fast DDS 2.9 filters out a whitelisted interface that is not ("All whitelist
 /// interfaces were filtered out"), and such a participant never sends or receives, even once the
@@ -60,6 +65,7 @@ class Participant {
   /// Registers type T (a fastddsgen PubSubType) once.
   template <typename T>
   void register_type() {
+    std::lock_guard<std::mutex> lock(mutex_);
     fdds::TypeSupport type(new T());
     const std::string name = type.get_type_name();
     if (types_.count(name)) return;
@@ -87,6 +93,11 @@ class Participant {
     return make_reader(topic, T().getName(), profile, listener);
   }
 
+  /// Deletes one reader or writer that this participant created (its topic stays, for the others).  A
+  /// listener callback in progress finishes first, as for close().  Null and after close(): nothing.
+  void remove(fdds::DataReader* reader);
+  void remove(fdds::DataWriter* writer);
+
   fdds::DomainParticipant* get() const { return participant_; }
   const std::string& profile() const { return profile_; }
   /// Whether DDS Security is on for this participant.
@@ -107,6 +118,7 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;  ///< guards the maps and entity creation and deletion (not close())
   std::map<std::string, fdds::TypeSupport> types_;
   std::map<std::string, fdds::Topic*> topics_;
 };

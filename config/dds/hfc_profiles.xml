@@ -216,7 +216,9 @@
           <max_samples>8192</max_samples>
           <max_instances>1</max_instances>
           <max_samples_per_instance>8192</max_samples_per_instance>
-          <allocated_samples>256</allocated_samples>
+          <!-- Preallocated at creation, each of the type's maximum size (a diagnostics batch is about 47 kB);
+               more are allocated as needed, up to max_samples. -->
+          <allocated_samples>16</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>
@@ -233,7 +235,10 @@
           <max_samples>524288</max_samples>
           <max_instances>64</max_instances>
           <max_samples_per_instance>8192</max_samples_per_instance>
-          <allocated_samples>1024</allocated_samples>
+          <!-- Preallocated at creation, each of the type's maximum size: at 1024 a record reader took 47 MB and
+               64 ms to create, so the monitor of 100 UAVs (101 of them) took 4.8 GB and 13 s before it read
+               anything.  More are allocated as needed, up to max_samples. -->
+          <allocated_samples>32</allocated_samples>
         </resourceLimitsQos>
       </topic>
       <qos>

@@ -41,6 +41,8 @@ if(HFC_BUILD_DDS)
   # split 4 + 2 (cycles of the graph within a process and across), each equal to hfc_sim.
   hfc_swarm_test(containers_shm 122 900 equality shm config/paper.yaml 6)
   hfc_swarm_test(containers_udp 123 900 equality udp config/paper_bidirectional.yaml 4)
+  # Issue 12: 100 generated UAVs in 4 agent processes of 25 (SHM, the monitor recording), 20 s, equal to hfc_sim.
+  hfc_swarm_test(scale_100 127 900 scale)
   hfc_swarm_test(hostile 115 300 hostile)
   hfc_swarm_test(monitor_pause 117 300 monitor_pause)
   hfc_swarm_test(plant_pause 118 900 plant_pause)

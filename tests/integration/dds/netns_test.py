@@ -15,7 +15,8 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               rate during the loss against the rate before it
   netfaults   30 % random loss (nftables numgen) on the agents-1-3 host's veth for 10 s, then that veth
               down for 5 s: no process hangs, edges go STALE and LOST and back to ALIVE, and the formation
-              error re-converges (100 s).  Agents cut off for dds.rebuild_after (6 s here) rebuild their
+              error re-converges (100 s).  On that host UAVs 1-2 fly in one agent process (their shared
+              participant is rebuilt as one) and UAV 3 in its own.  Agents cut off for dds.rebuild_after (6 s here) rebuild their
               participants: the discovery server can keep one without its endpoints (README).
   secure_multihost  DDS Security on 3 hosts with simple discovery: the 20 s flight equals hfc_sim's.
 """
@@ -122,11 +123,14 @@ class Swarm:
     DS_HOSTS = ["ds", "monitor"] + HOSTS
 
     def __init__(self, hosts, procs, bin_dir, tmp, domain, config, duration, quiet=True, server=True,
-                 monitor_apart=False, security=None):
+                 monitor_apart=False, security=None, container=False):
         self.hosts, self.procs, self.tmp, self.server = hosts, procs, tmp, server
         self.monitor_host = "monitor" if monitor_apart else "plant"
         layout = [("plant", "plant"), ("monitor", "monitor")] if monitor_apart else [("plant", "plant,monitor")]
-        layout += [("agents_a", "1,2,3"), ("agents_b", "4,5,6")]
+        # container: on agents_a, UAVs 1-2 in one agent process (a shared participant) beside UAV 3 in its own
+        # (launcher log launch-agents_a3).
+        layout += [("agents_a", "1,2"), ("agents_a3", "3")] if container else [("agents_a", "1,2,3")]
+        layout += [("agents_b", "4,5,6")]
         peers = self.HOSTS + (["monitor"] if monitor_apart else [])
         launch = os.path.join(bin_dir, "hfc_launch")
         common = ["--config", config, "--transport", "udp", "--domain", str(domain)]
@@ -136,7 +140,8 @@ class Swarm:
             procs.start("launch-ds", hosts.cmd("ds", {"HFC_DDS_ADDRESS": hosts.addr["ds"]},
                                                [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
             harness.wait_until(lambda: "Server is running" in open(self.log("ds")).read(), "the discovery server", procs, 30)
-        for host, only in layout:
+        for name, only in layout:
+            host = "agents_a" if name == "agents_a3" else name
             # As in docker compose: the profiles named by the environment.
             env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES}
             if security:
@@ -146,7 +151,9 @@ class Swarm:
             else:
                 env["HFC_DDS_PEERS"] = ",".join(hosts.addr[h] for h in peers)
             extra = ["--out", self.out] + (["--quiet"] if quiet else []) if host == self.monitor_host else []
-            procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--duration", str(duration),
+            if container and name == "agents_a":
+                extra += ["--agents-per-process", "2"]
+            procs.start("launch-" + name, hosts.cmd(host, env, [launch] + common + ["--duration", str(duration),
                                                                                    "--only", only] + extra), tmp)
 
     def log(self, host=None):
@@ -280,7 +287,7 @@ def netfaults(bin_dir, domain):
         cfg = os.path.join(tmp, "scenario.yaml")
         with open(cfg, "w") as f:
             f.write("extends: %s\ndds: {step_timeout: 3.0}\n" % harness.PAPER_LONG)  # 140 s: past paper.yaml's 120
-        swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False)
+        swarm = Swarm(hosts, procs, bin_dir, tmp, domain, cfg, duration, quiet=False, container=True)
         log = swarm.log()
         harness.wait_sim_time(log, 5.0, procs)
         a = hosts.ns["agents_a"]
@@ -306,8 +313,12 @@ def netfaults(bin_dir, domain):
         check(s["steps"] == duration * 1000 and not s["diverged"], "steps %s diverged %s" % (s["steps"], s["diverged"]))
         final = s["bounds"]["formation_error"]
         check(final < 0.05, "formation error bound over the last %s s: %.3g m" % (s["bound_window_s"], final))
-        agents = open(swarm.log("agents_a")).read() + open(swarm.log("agents_b")).read()
-        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] \S+ \[warning\] .*rebuilding this agent's participant", agents)))
+        agents = "".join(open(swarm.log(h)).read() for h in ("agents_a", "agents_a3", "agents_b"))
+        # A container's agents log "[agents-1-2] time [agent-1] [warning]", a process's "[agent-3] time [warning]".
+        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] (?:\S+ )?\[warning\] .*rebuilding this agent's participant",
+                                        agents)))
+        if re.search(r"rebuilding the participant of UAV\(s\) 1-2", agents):
+            rebuilt.append("the container of 1-2")
         skipped = re.search(r"Skipping", open(swarm.log("ds")).read())
         print("30 %% loss from t = %.1f s (%s packets dropped; %.3f s of flight per wall second against %.3f before, "
               "%.0f %%), link down from t = %.1f s to %.1f s; edges went STALE and LOST and came back; agents that "

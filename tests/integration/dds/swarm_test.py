@@ -21,6 +21,8 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   secure             DDS Security: a secure UDP flight equals hfc_sim; strangers see nothing; bad credentials
                      are refused at start
   hostile_secure     the hostile case under DDS Security, hfc_hostile holding an insider's identity
+  scale [N [K]]      a generated N-UAV scenario (default 100) in agent processes of K (default 25), 20 s over SHM
+                     with the monitor: equal to hfc_sim
 """
 import json
 import os
@@ -83,6 +85,17 @@ def equality(bin_dir, domain, transport, config=PAPER, agents_per_process="1"):
         print("%s, %d agent process(es) [%s]: %d rows equal to hfc_sim, max relative difference %.3g; %d injected "
               "drops counted alike" % (transport, len(started), " ".join(name for name, _ in started), rows, worst,
                                        injected))
+
+
+def scale(bin_dir, domain, n="100", per="25"):
+    """Issue 12: a generated N-UAV scenario (hfc_scenario, bidirectional-ring circle) over SHM with agent
+    containers of `per` (hfc_launch --agents-per-process), 20 s with the monitor: equal to hfc_sim."""
+    with tempfile.TemporaryDirectory() as gen:
+        config = os.path.join(gen, "n%s.yaml" % n)
+        g = subprocess.run([os.path.join(bin_dir, "hfc_scenario"), "-n", n, "--graph", "bidirectional-ring", "--base",
+                            PAPER, "--out", config], capture_output=True, text=True)
+        check(g.returncode == 0, "hfc_scenario failed: " + g.stderr)
+        equality(bin_dir, domain, "shm", config, per)
 
 
 def paper120(bin_dir, domain):
@@ -737,7 +750,7 @@ def secure(bin_dir, domain):
 CASES = {"equality": equality, "paper120": paper120, "missing_agent": missing_agent, "ctrl_c": ctrl_c,
          "sockets": sockets, "realtime": realtime, "manual_agent": manual_agent, "tui": tui, "line_view": line_view,
          "kill_restart": kill_restart, "hostile": hostile, "monitor_pause": monitor_pause,
-         "plant_pause": plant_pause, "diverged": diverged, "secure": secure,
+         "plant_pause": plant_pause, "diverged": diverged, "secure": secure, "scale": scale,
          "hostile_secure": lambda bin_dir, domain: hostile(bin_dir, domain, security=True)}
 
 if __name__ == "__main__":
