@@ -4,6 +4,7 @@
 #include <ncurses.h>
 
 #include <algorithm>
+#include <numeric>
 #include <clocale>
 #include <cmath>
 #include <cstring>
@@ -28,6 +29,26 @@ const char* to_string(EdgeState s) {
     case EdgeState::kUnknown: return "-";
   }
   return "?";
+}
+
+std::vector<size_t> worst_rows(const std::vector<double>& badness, int room) {
+  std::vector<size_t> rows(badness.size());
+  std::iota(rows.begin(), rows.end(), size_t{0});
+  if (room <= 0) return {};
+  if (badness.size() <= static_cast<size_t>(room)) return rows;
+  std::stable_sort(rows.begin(), rows.end(), [&](size_t a, size_t b) { return badness[a] > badness[b]; });
+  rows.resize(static_cast<size_t>(room - 1));
+  return rows;
+}
+
+double uav_badness(const ConsoleSnapshot::Uav& u) {
+  // A held or failsafe UAV outranks any position error (errors stay far below 1e9 m).
+  return (u.status == UavStatus::kFlying ? 0.0 : 1e9 * static_cast<double>(u.status)) + u.pos_err;
+}
+
+double edge_badness(const ConsoleSnapshot::Edge& e) {
+  const double state = e.state == EdgeState::kLost ? 2.0 : (e.state == EdgeState::kStale ? 1.0 : 0.0);
+  return 1e9 * state + e.age_s;
 }
 
 std::vector<std::string> log_chart(const std::vector<double>& values, int width, int height, double lo, double hi) {
@@ -122,12 +143,19 @@ void CursesView::draw(const ConsoleSnapshot& s) {
           fmt("  |x_p-x_p^d| %.2e m", s.formation_error) + fmt("  |w~| %.1e", s.w_tilde),
       W);
 
-  // Per-UAV table.
+  // Per-UAV table: every UAV if they fit beside the edges and the trend, else the worst first and one
+  // row for the rest.
   int y = 4;
   attron(A_UNDERLINE);
   put(y++, 0, "UAV   pos err m   |dxbar| m     |w~|   roll deg  pitch deg  thrust N  status", W);
   attroff(A_UNDERLINE);
-  for (const auto& u : s.uavs) {
+  constexpr int kEdgeRowsKept = 4, kTrendRowsKept = 4;  // header + 3 edge rows; label + 3 chart rows
+  const int uav_room = std::max(3, H - y - 1 - kEdgeRowsKept - kTrendRowsKept);
+  std::vector<double> uav_bad;
+  for (const auto& u : s.uavs) uav_bad.push_back(uav_badness(u));
+  const std::vector<size_t> shown_uavs = worst_rows(uav_bad, uav_room);
+  for (size_t i : shown_uavs) {
+    const auto& u = s.uavs[i];
     if (y >= H) break;
     char b[128];
     std::snprintf(b, sizeof b, "%3d   %9.2e   %9.2e  %9.2e  %8.2f  %9.2f  %8.3f  ", u.id, u.pos_err, u.delta_x_bar,
@@ -139,8 +167,25 @@ void CursesView::draw(const ConsoleSnapshot& s) {
     color(pair, false);
     ++y;
   }
+  if (shown_uavs.size() < s.uavs.size() && y < H) {
+    // The rest: how many, how they fly, and their largest position error.
+    std::vector<bool> shown(s.uavs.size(), false);
+    for (size_t i : shown_uavs) shown[i] = true;
+    size_t rest = 0, flying = 0;
+    double max_err = 0.0;
+    for (size_t i = 0; i < s.uavs.size(); ++i) {
+      if (shown[i]) continue;
+      ++rest;
+      flying += s.uavs[i].status == UavStatus::kFlying;
+      max_err = std::max(max_err, s.uavs[i].pos_err);
+    }
+    char b[128];
+    std::snprintf(b, sizeof b, "+%zu more UAVs (%zu flying), pos err <= %.2e m; the worst are shown", rest, flying,
+                  max_err);
+    put(y++, 0, b, W);
+  }
 
-  // Per-edge graph health, in as many columns as fit.
+  // Per-edge graph health, in as many columns as fit, the worst first when not all do.
   ++y;
   const int col_w = 38;
   const int cols = std::max(1, W / col_w);
@@ -152,10 +197,15 @@ void CursesView::draw(const ConsoleSnapshot& s) {
   for (int c = 0; c < cols && c * col_w < W; ++c) put(y, c * col_w, "edge    rate Hz   age s  drops  state", W - c * col_w);
   attroff(A_UNDERLINE);
   ++y;
-  for (size_t k = 0; k < s.edges.size(); ++k) {
-    const int r = static_cast<int>(k) % std::max(1, edge_rows), c = static_cast<int>(k) / std::max(1, edge_rows);
+  std::vector<double> edge_bad;
+  for (const auto& e : s.edges) edge_bad.push_back(edge_badness(e));
+  // Every edge, or the worst in all but the last slot of the shown rows, which says how many are left.
+  const int slots = shown_rows * cols;
+  const std::vector<size_t> shown_edges = worst_rows(edge_bad, slots);
+  for (size_t k = 0; k < shown_edges.size(); ++k) {
+    const int r = static_cast<int>(k) % std::max(1, shown_rows), c = static_cast<int>(k) / std::max(1, shown_rows);
     if (r >= shown_rows || c >= cols) continue;
-    const auto& e = s.edges[k];
+    const auto& e = s.edges[shown_edges[k]];
     char b[96];
     std::snprintf(b, sizeof b, "%2d->%-2d %8.0f %7.2f %6llu  ", e.from, e.to, e.rate_hz, e.age_s,
                   static_cast<unsigned long long>(e.drops));
@@ -165,7 +215,16 @@ void CursesView::draw(const ConsoleSnapshot& s) {
     put(y + r, c * col_w + static_cast<int>(std::strlen(b)), to_string(e.state), W - c * col_w - static_cast<int>(std::strlen(b)));
     color(pair, false);
   }
-  if (shown_rows < edge_rows) put(y + shown_rows - 1, W - 12, "(more edges)", 12);
+  if (shown_edges.size() < s.edges.size() && shown_rows > 0) {
+    std::size_t alive = 0;
+    std::vector<bool> shown(s.edges.size(), false);
+    for (size_t k : shown_edges) shown[k] = true;
+    for (size_t k = 0; k < s.edges.size(); ++k) alive += !shown[k] && s.edges[k].state == EdgeState::kAlive;
+    const int slot = slots - 1;
+    char b[64];
+    std::snprintf(b, sizeof b, "+%zu more edges (%zu alive)", s.edges.size() - shown_edges.size(), alive);
+    put(y + slot % shown_rows, (slot / shown_rows) * col_w, b, col_w);
+  }
   y += shown_rows + 1;
 
   // Trend: the formation error on a log scale, with thresholds marked.

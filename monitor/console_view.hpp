@@ -3,8 +3,11 @@
 //   CursesView: on a TTY, a full-screen view redrawn in place (ncurses: no flicker, no scrolling),
 //               fitting 80x24 and using the extra room of larger terminals.
 //   LineView:   elsewhere (CI, pipes), one plain line per call.
+#include <cstddef>
 #include <cstdio>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "monitor/console_snapshot.hpp"
 
@@ -36,6 +39,17 @@ class LineView : public ConsoleView {
  private:
   std::FILE* out_;
 };
+
+/// Which rows of a table of `badness.size()` items fit in `room` rows, worst first when not all do: all
+/// of them in their order if they fit; else the room - 1 worst (largest badness, ties to the lower index)
+/// in order of badness, the last row being left for an aggregate of the rest.  Pure, for tests; the
+/// console's UAV and edge tables of a large swarm (100 UAVs in 80x24).
+std::vector<size_t> worst_rows(const std::vector<double>& badness, int room);
+
+/// A UAV's badness for worst_rows: any status other than flying first, then the position error.
+double uav_badness(const ConsoleSnapshot::Uav& u);
+/// An edge's: LOST, then STALE, then the age of its newest sample.
+double edge_badness(const ConsoleSnapshot::Edge& e);
 
 /// log10-scale sparkline of `values` into `width` columns and `height` rows (row 0 at the top), each
 /// cell ' ' or the character for a filled cell; `lo`, `hi` are the axis limits.  Pure, for tests.

@@ -46,6 +46,8 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(hostile 115 300 hostile)
   hfc_swarm_test(monitor_pause 117 300 monitor_pause)
   hfc_swarm_test(plant_pause 118 900 plant_pause)
+  # The same with the agents in 2 processes of 3: each shared participant rebuilt as one.
+  hfc_swarm_test(plant_pause_containers 128 900 plant_pause 3)
   hfc_swarm_test(diverged 121 300 diverged)
   hfc_swarm_test(secure 124 900 secure)
   hfc_swarm_test(hostile_secure 126 300 hostile_secure)

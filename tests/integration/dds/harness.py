@@ -219,7 +219,7 @@ def sim_time(log_path):
     """The newest simulated time the monitor's line view printed into a launch log, or -1."""
     t = -1.0
     try:
-        for m in re.finditer(r"\[monitor\] t +([0-9.]+) /", open(log_path).read()):
+        for m in re.finditer(r"\[monitor *\] t +([0-9.]+) /", open(log_path).read()):  # padded beside agents-1-3
             t = float(m.group(1))
     except FileNotFoundError:
         pass

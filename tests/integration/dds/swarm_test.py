@@ -10,8 +10,9 @@ usage: swarm_test.py BIN_DIR DOMAIN CASE [ARG]
   sockets shm|udp    no socket of ours is bound to anything but 127.0.0.1 (none at all on SHM)
   realtime           --realtime paces to wall time and reports deadline misses
   kill_restart       agent 3 killed (SIGKILL) at t = 20 s and started again at 25 s rejoins; the swarm re-converges
-  plant_pause        the plant stopped (SIGSTOP) for 10 s: every agent, cut off for rebuild_after, rebuilds its
-                     participant and rejoins; the swarm re-converges
+  plant_pause [K]    the plant stopped (SIGSTOP) for 10 s: every agent, cut off for rebuild_after, rebuilds its
+                     participant and rejoins; the swarm re-converges (K > 1: agent processes of K, whose shared
+                     participants are rebuilt as one)
   monitor_pause      the monitor stopped (SIGSTOP) for twice the participant lease: it gives up the steps it
                      missed, says so in summary.json, and records the rest exactly
   hostile            hostile samples (NaN, unknown UAV, past/future step, over-limit force, impostor) are rejected
@@ -474,22 +475,24 @@ def line_view(bin_dir, domain):
         print("%d plain lines, e.g. %s" % (len(lines), lines[-1]))
 
 
-def plant_pause(bin_dir, domain):
+def plant_pause(bin_dir, domain, agents_per_process="1"):
     """The plant SIGSTOPped for 10 s at t = 10 s.  Every agent, without a state for dds.rebuild_after
     (8 s here), rebuilds its participant (the remedy for a participant the discovery server keeps without
     its endpoints, docs/dds.md) and rejoins as a restarted agent does; the plant, resumed, takes the new
     participants over, and the formation re-converges by the end.  UDP on loopback: on shared memory a
     rebuilt participant once never matched the resumed plant (3 x 30 s).  The plant's own
     participant may lose its matches while it is stopped: the monitor may miss the steps around the
-    resume, which must then be named in dds.gaps."""
+    resume, which must then be named in dds.gaps.  With agents_per_process K > 1, the agents fly in
+    processes of K (shared participants), and each process's participant must be rebuilt as one."""
     duration = 90
+    per = int(agents_per_process)
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         cfg = overlay(tmp, "dds: {step_timeout: 4.0}\n")  # rebuild_after 8 s; the monitor waits 12 s for a step
         out = os.path.join(tmp, "dds")
         log = os.path.join(tmp, "launch.log")
         transport = os.environ.get("HFC_PLANT_PAUSE_TRANSPORT", "udp")  # shm: to measure docs/dds.md's stale port
         launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--duration", str(duration), "--transport", transport,
-                                             "--out", out])
+                                             "--out", out, "--agents-per-process", str(per)])
         harness.wait_sim_time(log, 10.0, procs)
         m = re.search(r"started plant \(pid (\d+)\)", open(log).read())
         check(m, "no plant pid in the launch log:\n" + harness.tail(log))
@@ -503,11 +506,16 @@ def plant_pause(bin_dir, domain):
         codes = procs.wait_all(900)
         text = open(log).read()
         check(codes["launch"] == 0, "exit codes %s:\n%s" % (codes, text[-3000:]))
-        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] \S+ \[warning\] no state for step \d+ from the plant for "
-                                        r"[0-9.]+ s: rebuilding", text)))
+        # A process's agent logs "[agent-3] time [warning]", a container's "[agents-1-3] time [agent-3] [warning]".
+        rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] (?:\S+ )?\[warning\] no state for step \d+ from the plant "
+                                        r"for [0-9.]+ s: rebuilding", text)))
         check(rebuilt == [str(i) for i in range(1, 7)], "agents that rebuilt their participant: %s:\n%s" % (
             rebuilt, text[-3000:]))
-        rejoined = re.findall(r"\[agent-(\d)\s*\] \S+ \[info\] rejoined at step (\d+)", text)
+        if per > 1:
+            groups = ["%d-%d" % (a, min(a + per - 1, 6)) if min(a + per - 1, 6) > a else str(a) for a in range(1, 7, per)]
+            missing = [g for g in groups if "rebuilding the participant of UAV(s) %s" % g not in text]
+            check(not missing, "containers whose shared participant was not rebuilt: %s:\n%s" % (missing, text[-3000:]))
+        rejoined = re.findall(r"\[agent-(\d)\s*\] (?:\S+ )?\[info\] rejoined at step (\d+)", text)
         check(sorted(set(a for a, _ in rejoined)) == rebuilt, "agents that rejoined: %s" % rejoined)
         s = json.load(open(os.path.join(out, "summary.json")))
         gaps = s["dds"]["gaps"]

@@ -49,3 +49,50 @@ TEST(LineView, PrintsOnePlainLineWithTheWorstUavAndEdgeStates) {
 
 }  // namespace
 }  // namespace hfc::monitor
+
+namespace hfc::monitor {
+namespace {
+
+TEST(WorstRows, AllInTheirOrderWhenTheyFit) {
+  EXPECT_EQ(worst_rows({0.3, 0.1, 0.2}, 3), (std::vector<size_t>{0, 1, 2}));
+  EXPECT_EQ(worst_rows({0.3, 0.1, 0.2}, 10), (std::vector<size_t>{0, 1, 2}));
+  EXPECT_TRUE(worst_rows({0.3}, 0).empty());
+}
+
+TEST(WorstRows, TheWorstFirstAndOneRowLeftForTheRestWhenTheyDoNot) {
+  // Given 6 items and 4 rows: the 3 worst, worst first, ties to the lower index; row 4 is the aggregate's
+  EXPECT_EQ(worst_rows({0.1, 0.5, 0.2, 0.5, 0.05, 0.3}, 4), (std::vector<size_t>{1, 3, 5}));
+  // And one row: only the aggregate
+  EXPECT_TRUE(worst_rows({0.1, 0.5}, 1).empty());
+}
+
+TEST(WorstRows, AHeldUavOutranksAnyErrorAndALostEdgeAnyAge) {
+  ConsoleSnapshot::Uav far, held;
+  far.pos_err = 1e3;
+  held.pos_err = 1e-4;
+  held.status = UavStatus::kHeld;
+  EXPECT_GT(uav_badness(held), uav_badness(far));
+  ConsoleSnapshot::Uav failsafe = held;
+  failsafe.status = UavStatus::kFailsafe;
+  EXPECT_GT(uav_badness(failsafe), uav_badness(held));
+  ConsoleSnapshot::Edge old_alive, stale, lost;
+  old_alive.state = EdgeState::kAlive;
+  old_alive.age_s = 1e3;
+  stale.state = EdgeState::kStale;
+  stale.age_s = 0.2;
+  lost.state = EdgeState::kLost;
+  EXPECT_GT(edge_badness(stale), edge_badness(old_alive));
+  EXPECT_GT(edge_badness(lost), edge_badness(stale));
+  // So 100 UAVs in 5 rows show the held one and the 3 farthest
+  std::vector<double> bad;
+  for (int i = 0; i < 100; ++i) {
+    ConsoleSnapshot::Uav u;
+    u.pos_err = 1e-3 * i;
+    u.status = i == 7 ? UavStatus::kHeld : UavStatus::kFlying;
+    bad.push_back(uav_badness(u));
+  }
+  EXPECT_EQ(worst_rows(bad, 5), (std::vector<size_t>{7, 99, 98, 97}));
+}
+
+}  // namespace
+}  // namespace hfc::monitor
