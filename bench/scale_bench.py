@@ -79,7 +79,7 @@ def main():
     ap.add_argument("--domain", type=int, default=173)
     ap.add_argument("--timeout", type=float, default=600.0, help="per DDS run [s]")
     a = ap.parse_args()
-    harness.private_shm()
+    harness.private_shm("8g")  # a participant maps a 16 MiB SHM segment: 100 processes of one agent need 1.7 GiB
     print("scale benchmark: generated bidirectional-ring circles, t_step %g s (1x real time = %.0f steps/s), %g s "
           "simulated per run, %s, monitor recording every step, %d cores, one run per row" %
           (a.t_step, 1.0 / a.t_step, a.duration, a.transport, os.cpu_count()))

@@ -152,6 +152,8 @@ int main(int argc, char** argv) {
       return std::fflush(stdout) == 0 && !std::ferror(stdout) ? hfc::kExitOk : hfc::kExitFailure;
     }
     const fs::path tmp = out_path.string() + ".tmp";
+    if (std::error_code ec; !fs::create_directories(out_path.parent_path(), ec) && ec)  // runs/ as hfc_sim makes it
+      throw ConfigError({"--out: cannot create " + out_path.parent_path().string() + ": " + ec.message()});
     {
       std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
       f << text;

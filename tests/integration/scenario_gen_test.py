@@ -100,6 +100,11 @@ def case_load(tmp):
     p = subprocess.run([GEN, "-n", "4", "--base", PAPER], capture_output=True, text=True, cwd=tmp, timeout=60)
     check(p.returncode == 0 and "\nextends: " + os.path.relpath(PAPER, tmp) + "\n" in p.stdout,
           "hfc_scenario to stdout: exit %d %s" % (p.returncode, p.stderr.strip()))
+    # Into a directory that does not exist yet (runs/n100.yaml, as the README says), made as hfc_sim makes its --out.
+    nested = os.path.join(tmp, "new", "runs", "n5.yaml")
+    generate(nested, ["-n", "5"])
+    code, out, err = run([SIM, "--config", nested, "--print-config"])
+    check(code == 0 and out.count("id:") == 5, "a file written into a new directory: exit %d %s" % (code, err))
     print("load: %d generated scenarios flown by hfc_sim" % len(runs))
 
 

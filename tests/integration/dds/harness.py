@@ -24,13 +24,16 @@ PAPER = os.path.join(SOURCE, "config", "paper.yaml")
 PAPER_LONG = os.path.join(SOURCE, "config", "paper_long.yaml")
 
 
-def private_shm():
-    """Call first: re-executes under `unshare --mount` as root and mounts a private /dev/shm."""
+def private_shm(size="1g"):
+    """Call first: re-executes under `unshare --mount` as root and mounts a private /dev/shm of at most `size`
+    (a limit, not a reservation: each SHM participant maps a 16 MiB segment, so 1 GiB holds about 55 of them;
+    50 agent processes of their own beside the plant and the monitor ended with SIGABRT there, 100 with SIGBUS)."""
     if os.environ.get("HFC_PRIVATE_SHM") == "1":
-        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1g", "tmpfs", "/dev/shm"], check=True)
+        size = os.environ.get("HFC_PRIVATE_SHM_SIZE", size)
+        subprocess.run(["mount", "-t", "tmpfs", "-o", "size=" + size, "tmpfs", "/dev/shm"], check=True)
         return True
     if os.geteuid() == 0 and shutil.which("unshare"):
-        env = dict(os.environ, HFC_PRIVATE_SHM="1")
+        env = dict(os.environ, HFC_PRIVATE_SHM="1", HFC_PRIVATE_SHM_SIZE=size)
         probe = subprocess.run(["unshare", "--mount", "true"], capture_output=True)
         if probe.returncode == 0:
             os.execvpe("unshare", ["unshare", "--mount", "--propagation", "private", sys.executable] + sys.argv, env)
