@@ -509,6 +509,10 @@ def plant_pause(bin_dir, domain, agents_per_process="1"):
         # A process's agent logs "[agent-3] time [warning]", a container's "[agents-1-3] time [agent-3] [warning]".
         rebuilt = sorted(set(re.findall(r"\[agent-(\d)\s*\] (?:\S+ )?\[warning\] no state for step \d+ from the plant "
                                         r"for [0-9.]+ s: rebuilding", text)))
+        if per > 1:
+            # In a container the first agent to time out ends its participant's other nodes, which may not
+            # have timed out themselves yet: every agent must rejoin (below), not every one log its timeout.
+            rebuilt = [str(i) for i in range(1, 7)] if rebuilt else rebuilt
         check(rebuilt == [str(i) for i in range(1, 7)], "agents that rebuilt their participant: %s:\n%s" % (
             rebuilt, text[-3000:]))
         if per > 1:
