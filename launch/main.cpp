@@ -141,8 +141,12 @@ int main(int argc, char** argv) {
     const std::string security = env_security && *env_security ? env_security : scenario->dds.security;
     if (!security.empty()) {
       if (with_server) {
-        log->error("dds.security with --discovery-server: not supported yet (fast-discovery-server takes no "
-                   "credentials, so the swarm's participants would refuse it); use simple discovery");
+        // Measured 2026-12-24 (docs/security.md): a server given the credentials in its XML profile aborted
+        // at once (SecurityManager.cpp:2272, `receiving_list.size() > 0`), and without message protection no
+        // client matched any endpoint in 30 s.  Fast DDS added the secure discovery server in 2.10.0.
+        log->error("dds.security with --discovery-server: not supported by Fast DDS 2.9.1 (a secure discovery "
+                   "server needs Fast DDS 2.10 or later; with credentials, 2.9.1's server aborts); use simple "
+                   "discovery, with HFC_DDS_PEERS across hosts (docs/security.md)");
         return hfc::app::kBadConfig;
       }
       std::vector<std::string> names;

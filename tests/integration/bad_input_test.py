@@ -208,7 +208,7 @@ def security(tmp):
           "nothing started" in out and "started " not in out.replace("nothing started", ""),
           "hfc_launch without agent 5's credentials: exit %s\n%s" % (p.returncode, out[-800:]))
     p = subprocess.run(launch + ["--discovery-server"], capture_output=True, text=True, timeout=60)
-    check(p.returncode == 2 and "not supported yet" in p.stdout + p.stderr,
+    check(p.returncode == 2 and "not supported by Fast DDS 2.9.1" in p.stdout + p.stderr and "started " not in p.stdout + p.stderr,
           "hfc_launch --discovery-server with security: exit %s\n%s" % (p.returncode, (p.stdout + p.stderr)[-800:]))
 
 
