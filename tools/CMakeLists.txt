@@ -32,3 +32,7 @@ configure_file(hfc_sweep.py ${PROJECT_BINARY_DIR}/bin/hfc_sweep @ONLY
 # hfc_credentials: DDS Security credentials for a scenario's swarm (Debian's openssl and python3-yaml).
 configure_file(hfc_credentials.py ${PROJECT_BINARY_DIR}/bin/hfc_credentials COPYONLY
                FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+
+# hfc_compose: a docker-compose bundle for any scenario (agent containers, DDS Security; python3-yaml).
+configure_file(hfc_compose.py ${PROJECT_BINARY_DIR}/bin/hfc_compose COPYONLY
+               FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)

@@ -76,6 +76,11 @@ endif()
 # docker/: compose files accepted by docker-compose and consistent with config/paper.yaml (no engine needed).
 add_test(NAME docker_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docker_test.py)
 set_tests_properties(docker_compose PROPERTIES LABELS "integration;fast" TIMEOUT 120)
+# hfc_compose: bundles for the paper's scenario and a generated 12-UAV one with security, checked with
+# docker-compose config (no engine); the refusals.
+add_test(NAME hfc_compose COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compose_gen_test.py ${PROJECT_BINARY_DIR}/bin
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(hfc_compose PROPERTIES LABELS "integration;fast" TIMEOUT 300)
 # The compose demo in a real Docker engine (docs/docker.md): engine, base image, the image from this build,
 # three flights under compose compared with hfc_sim.  Installs docker.io and starts dockerd as root where none
 # answers; skipped (77) where no engine can be had.  Serial: it starts a daemon and 9 containers.

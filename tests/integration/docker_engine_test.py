@@ -9,6 +9,10 @@ as root.  Usage: docker_engine_test.py BUILD_DIR
             and its summary.json agrees; prints the monitor container's dropped UDP datagrams
   dropout   the dropout override (docker/docker-compose.dropout.yml) on a 20 s cut of the dropout demo: the
             record equals hfc_sim's, and every fault count equals hfc_sim's with the same seed
+  generated hfc_compose's bundle for a generated 12-UAV scenario (hfc_scenario) in agent containers of 4, with
+            DDS Security (simple discovery, each container mounting only its own credentials), 20 s: every node
+            container exits 0, the record equals hfc_sim's with difference 0, and each agent container holds the
+            keys of its own UAVs only
   restart   140 s: agent 3's container killed (`docker kill`) at t = 20 s and started again (`docker start`) 5 s
             later: it rejoins, the formation re-converges by the end, and every row before the kill equals
             hfc_sim's.  Then the monitor's process frozen (SIGSTOP) until its container turns unhealthy, and
@@ -76,14 +80,19 @@ def run(*cmd, timeout=900, check_rc=True, env=None):
 class Swarm:
     """One docker-compose project: up on enter, down (containers, networks, volumes) on exit, checked."""
 
-    def __init__(self, tmp, name, scenario, files=(COMPOSE,)):
+    def __init__(self, tmp, name, scenario, files=(COMPOSE,), nodes=NODES):
+        """`scenario` under config/ci/ for the shipped compose files; None for a bundle of hfc_compose, which
+        mounts its own configuration."""
         self.project = "hfcci%d%s" % (os.getpid(), name)
         self.files = list(files)
+        self.nodes = list(nodes)
         self.runs = os.path.join(tmp, name)
         os.makedirs(self.runs)
         os.chown(self.runs, IMAGE_UID, IMAGE_UID)
-        self.env = dict(os.environ, HFC_CONFIG="/etc/hfc/ci/" + scenario, HFC_CONFIG_DIR=os.path.join(tmp, "config"),
-                        HFC_RUNS=self.runs, HFC_UID=str(IMAGE_UID), HFC_GID=str(IMAGE_UID))
+        self.env = {k: v for k, v in os.environ.items() if k not in ("HFC_CONFIG", "HFC_CONFIG_DIR", "HFC_SECURITY_DIR")}
+        self.env.update(HFC_RUNS=self.runs, HFC_UID=str(IMAGE_UID), HFC_GID=str(IMAGE_UID))
+        if scenario is not None:
+            self.env.update(HFC_CONFIG="/etc/hfc/ci/" + scenario, HFC_CONFIG_DIR=os.path.join(tmp, "config"))
 
     def compose(self, *args, timeout=300, check_rc=True):
         cmd = ["docker-compose", "-p", self.project] + sum([["-f", f] for f in self.files], []) + list(args)
@@ -117,10 +126,10 @@ class Swarm:
 
     def wait_monitor(self, timeout, watch=None):
         """Polls until the monitor's container exits; records each node's health seen meanwhile."""
-        seen = {s: set() for s in NODES}
+        seen = {s: set() for s in self.nodes}
         end = time.time() + timeout
         while time.time() < end:
-            for s in NODES:
+            for s in self.nodes:
                 # Only while it runs: the engine marks a container unhealthy once it has exited.
                 status, health = self.state(s, ".State.Status .State.Health.Status").split()
                 if status == "running":
@@ -133,7 +142,7 @@ class Swarm:
         raise Fail("the monitor's container did not exit within %d s; it logged:\n%s" % (timeout, self.logs("monitor")[-3000:]))
 
     def exit_codes(self):
-        return {s: self.state(s, ".State.ExitCode") for s in NODES}
+        return {s: self.state(s, ".State.ExitCode") for s in self.nodes}
 
     def udp_drops(self, service):
         """RcvbufErrors of the container's network namespace (/proc/net/snmp), or None once it has exited."""
@@ -185,6 +194,39 @@ def dropout(tmp, bin_dir):
     check(all(v > 0 for v in seen.values()), "a fault of the cut never happened: %s" % seen)
     print("dropout: %d rows equal hfc_sim's (difference %g); every fault count equals hfc_sim's: %s" % (
         rows, worst, ", ".join("%s %d" % kv for kv in seen.items())))
+
+
+def generated(tmp, bin_dir):
+    n12 = os.path.join(tmp, "config", "ci", "n12.yaml")
+    run(os.path.join(bin_dir, "hfc_scenario"), "-n", "12", "--graph", "bidirectional-ring", "--base",
+        os.path.join(tmp, "config", "paper.yaml"), "--out", n12)
+    short = os.path.join(tmp, "config", "ci", "n12-20s.yaml")
+    with open(short, "w") as f:
+        f.write("extends: n12.yaml\nname: compose-n12-20s\nsimulation: {duration: 20.0, bound_window: 5.0}\n")
+    bundle = os.path.join(tmp, "bundle-n12")
+    run(os.path.join(bin_dir, "hfc_compose"), "--config", short, "--out", bundle, "--agents-per-process", "4", "--security")
+    agents = ["agents1-4", "agents5-8", "agents9-12"]
+    with Swarm(tmp, "generated", None, files=(os.path.join(bundle, "docker-compose.yml"),),
+               nodes=["plant", "monitor"] + agents) as swarm:
+        seen = swarm.wait_monitor(600)
+        codes = swarm.exit_codes()
+        check(all(c == "0" for c in codes.values()), "exit codes %s; monitor:\n%s" % (codes, swarm.logs("monitor")[-3000:]))
+        check(not any("unhealthy" in h for h in seen.values()), "a container turned unhealthy: %s" % seen)
+        # Least privilege: each container holds the CA, the governance and its own participants' files only.
+        for name, first in zip(agents, (1, 5, 9)):
+            mounts = json.loads(swarm.state(name, "json .Mounts"))
+            held = sorted(m["Destination"].rsplit("/", 1)[1] for m in mounts if m["Destination"].startswith("/etc/hfc-security/"))
+            own = sorted(["ca.pem", "governance.p7s"] + ["agent-%d" % i for i in range(first, first + 4)])
+            check(held == own, "%s holds %s, expected %s" % (name, held, own))
+            env = swarm.state(name, "json .Config.Env")
+            check("HFC_DDS_SECURITY=/etc/hfc-security" in env and "ROS_DISCOVERY_SERVER" not in env,
+                  "%s: security or discovery not as written: %s" % (name, env))
+    worst, rows = harness.compare_runs(sim_reference(bin_dir, tmp, "n12-20s.yaml"), swarm.runs, tol=0.0)
+    s = json.load(open(os.path.join(swarm.runs, "summary.json")))
+    check(s["completed"] and s["steps"] == 20000 and s["n_uavs"] == 12,
+          "summary: completed %s, steps %s, uavs %s" % (s["completed"], s["steps"], s.get("n_uavs")))
+    print("generated: 12 UAVs in 3 agent containers of 4 under compose with DDS Security, 20 s: %d rows equal hfc_sim's "
+          "(difference %g); each container holds only its own credentials" % (rows, worst))
 
 
 def sim_time_of(swarm):
@@ -310,7 +352,7 @@ def main():
                 return 1
             print("engine: dockerd %s, base and image ready in %.0f s; hfc:latest is %.0f MB" % (
                 "started" if dockerd != "-" else "already running", time.time() - t0, size / 1e6))
-            cases = [flight, dropout, restart]
+            cases = [flight, dropout, generated, restart]
             chosen = os.environ.get("HFC_DOCKER_CASES")
             if chosen:
                 cases = [c for c in cases if c.__name__ in chosen.split(",")]
