@@ -545,7 +545,10 @@ def monitor_pause(bin_dir, domain):
     failed 1 round of 10, on a machine also running deadlocking agent containers: the monitor recorded
     nothing after the resume and exited 4 once the swarm, unmatched from it and so faster, had finished
     (docs/faults.md).  120 s leave the rebuilt monitor about 25 s of wall time to match again.  The
-    ThreadSanitizer tier, whose swarm is several times slower, flies HFC_MONITOR_PAUSE_DURATION=60."""
+    ThreadSanitizer tier flew HFC_MONITOR_PAUSE_DURATION=60 until a fresh-clone CI run failed so on 2026-12-23 (the
+    monitor heard nothing after its rebuild, the others exited 0); 9 of 10 other TSan rounds passed, in which the
+    rebuilt monitor recorded again 10.5 s after its resume (it gives up the missed steps after a step timeout) and
+    the swarm flew on 80 s after it.  It flies 120 s now, and a failure says when the plant ended after the resume."""
     duration = int(os.environ.get("HFC_MONITOR_PAUSE_DURATION", "120"))
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
@@ -566,8 +569,21 @@ def monitor_pause(bin_dir, domain):
         stopped_at = monitor_time()
         time.sleep(8.0)
         mon.send_signal(signal.SIGCONT)
+        resumed = time.time()
         codes = procs.wait_all(600)
-        check(codes == {"launch": 0, "monitor": 0}, "exit codes %s:\n%s" % (codes, harness.tail(mon.hfc_log)))
+        if codes != {"launch": 0, "monitor": 0}:
+            # A swarm that finishes before the rebuilt monitor matches it leaves that monitor nothing to record
+            # (exit 4, "no new step"): say so, with how long the flight lasted after the resume.
+            done = re.search(r"(?m)^\[plant *\] \[(\d\d):(\d\d):(\d\d)\.(\d{3})\] \[info\] done:",
+                             open(os.path.join(tmp, "launch.log")).read())
+            after = "the plant logged no end"
+            if done:
+                lt = time.localtime(resumed)
+                at = int(done.group(1)) * 3600 + int(done.group(2)) * 60 + int(done.group(3)) + int(done.group(4)) / 1e3
+                after = "the plant ended %.1f s after the monitor was resumed%s" % (
+                    (at - (lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + resumed % 1)) % 86400,
+                    " (raise HFC_MONITOR_PAUSE_DURATION)" if codes.get("launch") == 0 else "")
+            check(False, "exit codes %s; %s:\n%s" % (codes, after, harness.tail(mon.hfc_log)))
         s = json.load(open(os.path.join(out, "summary.json")))
         gaps = s["dds"]["gaps"]
         check(s["missing_steps"] > 0 and gaps, "no gap recorded: missing_steps %s, gaps %s" % (s["missing_steps"], gaps))
