@@ -86,6 +86,7 @@ class Swarm:
         self.project = "hfcci%d%s" % (os.getpid(), name)
         self.files = list(files)
         self.nodes = list(nodes)
+        self.unhealthy_why = {}
         self.runs = os.path.join(tmp, name)
         os.makedirs(self.runs)
         os.chown(self.runs, IMAGE_UID, IMAGE_UID)
@@ -134,12 +135,24 @@ class Swarm:
                 status, health = self.state(s, ".State.Status .State.Health.Status").split()
                 if status == "running":
                     seen[s].add(health)
+                    if health == "unhealthy":  # what hfc_health said then (the engine keeps its last 5)
+                        self.unhealthy_why.setdefault(s, self.health_log(s))
             if watch:
                 watch()
             if self.state("monitor", ".State.Status") == "exited":
                 return seen
             time.sleep(1.0)
         raise Fail("the monitor's container did not exit within %d s; it logged:\n%s" % (timeout, self.logs("monitor")[-3000:]))
+
+    def inspect_json(self, service, field):
+        """A field of `docker inspect` of the service's container, as JSON (None if there is no such container)."""
+        out = run("docker", "inspect", "-f", "{{json %s}}" % field, self.container(service), check_rc=False).stdout.strip()
+        return json.loads(out) if out else None
+
+    def health_log(self, service):
+        """The engine's last healthcheck results of the container: when and what hfc_health said."""
+        log = self.inspect_json(service, ".State.Health.Log") or []
+        return "; ".join("%s exit %s: %s" % (h["Start"][11:19], h["ExitCode"], h["Output"].strip()) for h in log)
 
     def exit_codes(self):
         return {s: self.state(s, ".State.ExitCode") for s in self.nodes}
@@ -211,14 +224,15 @@ def generated(tmp, bin_dir):
         seen = swarm.wait_monitor(600)
         codes = swarm.exit_codes()
         check(all(c == "0" for c in codes.values()), "exit codes %s; monitor:\n%s" % (codes, swarm.logs("monitor")[-3000:]))
-        check(not any("unhealthy" in h for h in seen.values()), "a container turned unhealthy: %s" % seen)
+        check(not any("unhealthy" in h for h in seen.values()), "a container turned unhealthy: %s\n%s" % (seen, "\n".join(
+            "%s: %s" % (n, w) for n, w in swarm.unhealthy_why.items())))
         # Least privilege: each container holds the CA, the governance and its own participants' files only.
         for name, first in zip(agents, (1, 5, 9)):
-            mounts = json.loads(swarm.state(name, "json .Mounts"))
+            mounts = swarm.inspect_json(name, ".Mounts") or []
             held = sorted(m["Destination"].rsplit("/", 1)[1] for m in mounts if m["Destination"].startswith("/etc/hfc-security/"))
             own = sorted(["ca.pem", "governance.p7s"] + ["agent-%d" % i for i in range(first, first + 4)])
             check(held == own, "%s holds %s, expected %s" % (name, held, own))
-            env = swarm.state(name, "json .Config.Env")
+            env = swarm.inspect_json(name, ".Config.Env") or []
             check("HFC_DDS_SECURITY=/etc/hfc-security" in env and "ROS_DISCOVERY_SERVER" not in env,
                   "%s: security or discovery not as written: %s" % (name, env))
     worst, rows = harness.compare_runs(sim_reference(bin_dir, tmp, "n12-20s.yaml"), swarm.runs, tol=0.0)
