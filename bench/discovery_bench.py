@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""DDS discovery benchmark: prints figures, asserts nothing.  Run: bench/discovery_bench.py [--repeat R] [--bin build/bin]
+"""DDS discovery benchmark: prints figures, asserts nothing.
+Run: bench/discovery_bench.py [--repeat R] [--sizes 6,30] [--per-process K] [--bin build/bin]
 
 Measures how long DDS discovery takes until every agent is ready, for a swarm of N agent processes plus
 the plant (N = 6: config/paper.yaml; N = 30: a directed ring generated here), over UDP loopback with
   simple   Fast DDS simple discovery (unicast initial peers on 127.0.0.1)
   server   a Fast DDS discovery server (hfc_launch --discovery-server: fast-discovery-server on 127.0.0.1:11811)
-Each run is `hfc_launch --transport udp --no-monitor` for 0.05 simulated seconds on its own domain id.  The figure
+Each run is `hfc_launch --transport udp --no-monitor` for 0.05 simulated seconds on its own domain id, with the
+agents in processes of --per-process (default 1: one per UAV; an agent container shares one participant per 25).  The figure
 is the plant's "all N agents ready T s after the plant's participant was created" (the plant starts last, after
 the agents); "wall" is from the launcher's first child to that line (includes the processes' start-up).
 Runs are interleaved over --repeat rounds; the table gives the median and min..max, and server/simple per N.
@@ -114,13 +116,15 @@ def port_free(port, wait):
             s.close()
 
 
-def run(bin_dir, cfg, n, server, domain, tmp):
+def run(bin_dir, cfg, n, server, domain, tmp, per_process=1):
     """One launch; returns {"ready": s, "wall": s} or {"error": text}, and the processes it left (none expected)."""
     name = "%s_n%d_d%d" % ("server" if server else "simple", n, domain)
     args = [os.path.join(bin_dir, "hfc_launch"), "--config", cfg, "--transport", "udp", "--domain", str(domain),
             "--duration", "0.05", "--no-monitor", "--quiet", "--out", os.path.join(tmp, name)]
     if server:
         args.append("--discovery-server")
+    if per_process > 1:
+        args += ["--agents-per-process", str(per_process)]
     log = os.path.join(tmp, name + ".log")
     result = {}
     if server and not port_free(11811, 60):
@@ -169,6 +173,7 @@ def main():
     ap.add_argument("--bin", default=os.path.join(SOURCE, "build", "bin"))
     ap.add_argument("--domain", type=int, default=150, help="first domain id; each run takes the next one (<= 232)")
     ap.add_argument("--sizes", default="6,30", help="comma-separated swarm sizes (6 is the paper scenario)")
+    ap.add_argument("--per-process", type=int, default=1, help="agents per hfc_agent process (hfc_launch --agents-per-process)")
     ap.add_argument("--verbose", action="store_true", help="print every run as it ends")
     a = ap.parse_args()
     harness.private_shm()
@@ -189,7 +194,7 @@ def main():
         for r in range(a.repeat):  # interleaved, so that slow phases of a noisy machine hit every mode
             for n in sizes:
                 for server in (False, True):
-                    res, left = run(a.bin, configs[n], n, server, domain, tmp)
+                    res, left = run(a.bin, configs[n], n, server, domain, tmp, a.per_process)
                     results[(n, server)].append(res)
                     if left:
                         leftovers.append("round %d, N %d, %s: %s" % (r + 1, n, "server" if server else "simple",
@@ -200,8 +205,8 @@ def main():
                     domain += 1
     elapsed = time.time() - t_start
 
-    print("DDS discovery benchmark: UDP loopback, plant + N agent processes (no monitor), %d cores, %d interleaved "
-          "rounds, ready_timeout %.0f s" % (os.cpu_count(), a.repeat, READY_TIMEOUT))
+    print("DDS discovery benchmark: UDP loopback, plant + N agents in processes of %d (no monitor), %d cores, %d "
+          "interleaved rounds, ready_timeout %.0f s" % (a.per_process, os.cpu_count(), a.repeat, READY_TIMEOUT))
     print("ready = plant's participant created -> all N agents ready; wall = launcher's first child -> that line [s]")
     print("%-4s %-10s %5s %9s %13s %9s %13s" % ("N", "discovery", "ok", "ready med", "ready min..max", "wall med",
                                                "wall min..max"))
