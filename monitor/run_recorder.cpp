@@ -135,20 +135,42 @@ void RunRecorder::write_line(std::ofstream& out, const std::filesystem::path& pa
   if (!out) throw std::runtime_error(partial_path(path).string() + ": write failed: " + std::strerror(errno));
 }
 
+void RunRecorder::format_in_parallel(ParallelFor parallel_for, int chunks) {
+  parallel_for_ = std::move(parallel_for);
+  pieces_.assign(static_cast<size_t>(std::max(chunks, 1)), std::string());
+}
+
+template <typename Columns>
+void RunRecorder::append_uavs(std::span<const UavRecord> uavs, const Columns& columns) {
+  const auto put_all = [&](std::string& out, int begin, int end) {
+    for (auto i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) columns(out, uavs[i]);
+  };
+  if (!parallel_for_) {
+    put_all(line_, 0, static_cast<int>(uavs.size()));
+    return;
+  }
+  parallel_for_(static_cast<int>(uavs.size()), [&](int chunk, int begin, int end) {
+    std::string& piece = pieces_.at(static_cast<size_t>(chunk));
+    piece.clear();
+    put_all(piece, begin, end);
+  });
+  for (const std::string& piece : pieces_) line_ += piece;
+}
+
 const StackedNorms& RunRecorder::record(std::int64_t k, double t, std::span<const UavRecord> uavs) {
   last_ = stacked_norms(uavs);
   summary_.add(k, uavs, last_);
-  auto put = [this](double v) {
-    line_ += ',';
-    append(line_, v);
+  const auto put = [](std::string& out, double v) {
+    out += ',';
+    append(out, v);
   };
   if (k <= early_last_step_) {
     line_.clear();
     append(line_, t);
-    for (const UavRecord& u : uavs) {
-      put(u.thrust);
-      for (int j = 0; j < 3; ++j) put(u.tau(j));
-    }
+    append_uavs(uavs, [&](std::string& out, const UavRecord& u) {
+      put(out, u.thrust);
+      for (int j = 0; j < 3; ++j) put(out, u.tau(j));
+    });
     line_ += '\n';
     write_line(early_, dir_ / "early_inputs.csv", line_);
   }
@@ -156,9 +178,10 @@ const StackedNorms& RunRecorder::record(std::int64_t k, double t, std::span<cons
 
   line_.clear();
   append(line_, t);
-  for (const UavRecord& u : uavs)
-    for (const UavColumn& c : kUavColumns) put(c.value(u));
-  for (double v : last_.values()) put(v);
+  append_uavs(uavs, [&](std::string& out, const UavRecord& u) {
+    for (const UavColumn& c : kUavColumns) put(out, c.value(u));
+  });
+  for (double v : last_.values()) put(line_, v);
   line_ += '\n';
   write_line(csv_, dir_ / "timeseries.csv", line_);
   return last_;

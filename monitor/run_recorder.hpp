@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -55,6 +56,14 @@ class RunRecorder {
   RunRecorder(const std::filesystem::path& dir, const RunMetadata& meta, const RunSummary::Params& summary,
               std::int64_t record_every_steps);
 
+  /// Calls fn(chunk, begin, end) once for each of a fixed number of contiguous chunks of [0, n), in any
+  /// order and on any thread, and returns when all are done (hfc_sim's StepPool::run).
+  using ParallelFor = std::function<void(int n, const std::function<void(int chunk, int begin, int end)>& fn)>;
+
+  /// From now on the rows' UAV columns are formatted in `chunks` pieces by `parallel_for`, which cuts the
+  /// UAVs into that many.  The files are the same.
+  void format_in_parallel(ParallelFor parallel_for, int chunks);
+
   /// DIR/config.yaml (atomically).
   void write_config(const std::string& resolved_yaml) const;
 
@@ -76,6 +85,9 @@ class RunRecorder {
 
  private:
   void write_line(std::ofstream& out, const std::filesystem::path& path, const std::string& line);
+  /// Appends, for every UAV of `uavs` in order, ',' and each value `columns` gives, to line_.
+  template <typename Columns>
+  void append_uavs(std::span<const UavRecord> uavs, const Columns& columns);
 
   std::filesystem::path dir_;
   RunMetadata meta_;
@@ -84,6 +96,8 @@ class RunRecorder {
   std::int64_t early_last_step_;  ///< early_inputs.csv holds steps 0..early_last_step_
   std::ofstream csv_, early_;
   std::string line_;
+  ParallelFor parallel_for_;
+  std::vector<std::string> pieces_;  ///< per chunk, with parallel_for_
   StackedNorms last_;
   bool finished_ = false;
 };

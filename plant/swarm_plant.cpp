@@ -12,14 +12,23 @@ SwarmPlant::SwarmPlant(const Params& p)
 }
 
 bool SwarmPlant::step(std::span<const Vec4> motor_forces) {
+  if (!integrate(0, size(), motor_forces)) return false;
+  commit();
+  return true;
+}
+
+bool SwarmPlant::integrate(int begin, int end, std::span<const Vec4> motor_forces) {
   const double t = time();
-  for (size_t i = 0; i < airframes_.size(); ++i) {
+  for (auto i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
     next_[i] = airframes_[i].step(states_[i], motor_forces[i], t);
     if (!next_[i].all_finite()) return false;
   }
+  return true;
+}
+
+void SwarmPlant::commit() {
   states_.swap(next_);
   ++k_;
-  return true;
 }
 
 }  // namespace hfc::plant

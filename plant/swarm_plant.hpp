@@ -41,6 +41,13 @@ class SwarmPlant {
   /// at t_k, if any resulting state is not finite.
   bool step(std::span<const Vec4> motor_forces);
 
+  /// step() in two parts, for a caller that shares the airframes out over threads: integrate(b, e, f) for
+  /// every share [b, e) of [0, size()), then commit().  Each airframe's step depends on its own state and
+  /// forces only, so the shares are independent.  integrate returns false if a state of its share is not
+  /// finite; the caller then does not commit, and the state stays at t_k.
+  bool integrate(int begin, int end, std::span<const Vec4> motor_forces);
+  void commit();
+
  private:
   std::vector<Airframe> airframes_;
   std::vector<UavState> states_;

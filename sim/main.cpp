@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -20,7 +21,7 @@
 namespace {
 
 int simulate(const hfc::Scenario& s, const std::string& config_path, const std::string& out_dir, bool overwrite,
-             bool quiet, spdlog::logger& log) {
+             bool quiet, int threads, spdlog::logger& log) {
   hfc::monitor::prepare_run_directory(out_dir, overwrite, s.sources);
   hfc::monitor::RunMetadata meta{s.name,     config_path, hfc::variant_name(s.variant), "in-process",
                                  s.t_step,   s.duration,  s.size(),                     hfc::app::provenance_json()};
@@ -29,7 +30,9 @@ int simulate(const hfc::Scenario& s, const std::string& config_path, const std::
   recorder.write_config(s.resolved_yaml);
 
   const auto& stop = hfc::app::stop_flag();
-  hfc::sim::SwarmSimulation sim(s);
+  hfc::sim::SwarmSimulation sim(s, hfc::sim::simulation_threads(threads, s.size(), std::thread::hardware_concurrency()));
+  if (sim.threads() > 1)
+    recorder.format_in_parallel([&sim](int n, const auto& fn) { sim.pool().run(n, fn); }, sim.pool().chunks(s.size()));
   std::vector<hfc::monitor::UavRecord> records(static_cast<size_t>(s.size()));
   const bool tty = !quiet && isatty(STDERR_FILENO);
   const auto start = std::chrono::steady_clock::now();
@@ -92,12 +95,18 @@ int main(int argc, char** argv) {
   std::optional<std::string> variant, t_step;
   std::string out_dir = "runs/sim";
   bool quiet = false, overwrite = false;
+  int threads = 0;
   app.add_option("--variant", variant, "controller variant tsc | toc (overrides simulation.variant)")
       ->check(CLI::IsMember({"tsc", "toc"}));
   app.add_option("--t-step", t_step, "control step [s] (overrides simulation.t_step)");
   app.add_option("--out", out_dir, "output directory")->capture_default_str();
   app.add_flag("--overwrite", overwrite, "replace the run already in --out (its files are removed first)");
   app.add_flag("--quiet", quiet, "no progress display");
+  app.add_option("--threads", threads,
+                 "threads for the agents' and the airframes' steps, 0 = automatic: 2 from 24 UAVs on 2 or more "
+                 "cores, else 1. The files are the same for any number")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 64));
   return hfc::app::run(app, argc, argv, [&]() -> int {
     std::vector<hfc::SetOverride> extra;
     if (variant) extra.push_back({"--variant", "simulation.variant", *variant});
@@ -105,7 +114,7 @@ int main(int argc, char** argv) {
     auto [log, scenario, exit_code] = hfc::app::start(common, "sim", extra);
     if (!scenario) return exit_code;
     try {
-      return simulate(*scenario, common.config, out_dir, overwrite, quiet, *log);
+      return simulate(*scenario, common.config, out_dir, overwrite, quiet, threads, *log);
     } catch (const hfc::ConfigError& e) {
       for (const auto& m : e.messages()) log->error("{}", m);
       return hfc::kExitBadConfig;

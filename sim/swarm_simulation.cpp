@@ -33,14 +33,17 @@ monitor::UavStatus status_of(plant::CommandMode m) {
   return monitor::UavStatus::kFlying;
 }
 
-SwarmSimulation::SwarmSimulation(const Scenario& scenario)
-    : scenario_(scenario), plant_(scenario.plant_params()), arbiter_(scenario.arbiter_params()) {
+SwarmSimulation::SwarmSimulation(const Scenario& scenario, int threads)
+    : scenario_(scenario), plant_(scenario.plant_params()), arbiter_(scenario.arbiter_params()), pool_(threads) {
   for (const auto& [edge, spec] : scenario.faults.edges)
     history_depth_ = std::max(history_depth_, spec.delay_steps + 1);
   for (int i = 0; i < scenario.size(); ++i) agents_.emplace_back(scenario.agent_params(i), scenario.initial_state(i));
   history_.resize(agents_.size());
   applied_.resize(agents_.size(), Vec4::Zero());
   fresh_.resize(agents_.size(), 1);
+  outputs_.resize(agents_.size());
+  w_true_.resize(agents_.size());
+  finite_.resize(static_cast<size_t>(pool_.chunks(scenario.size())), 1);
 }
 
 bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& failure) {
@@ -50,20 +53,28 @@ bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& f
     history_[i].push_back(agents_[i].virtual_error());
     if (static_cast<std::int64_t>(history_[i].size()) > history_depth_) history_[i].pop_front();
   }
-  // 2. Each agent's step k.
-  for (size_t i = 0; i < agents_.size(); ++i) {
-    agents::NeighbourFilter& f = agents_[i].neighbours();
-    for (size_t j = 0; j < f.size(); ++j) {
-      const auto w = f.want(j, k);
-      if (w.step < 0 || w.dropped) continue;
-      const auto& h = history_[static_cast<size_t>(f.neighbour_id(j) - 1)];
-      const std::int64_t back = k - w.step;  // 0 = this step
-      f.deliver(j, w.step, h[h.size() - 1 - static_cast<size_t>(back)]);
+  // 2. Each agent's step k, on the pool: each reads the plant's states and the errors of step 1, and
+  //    writes only its own agent and output.
+  const int n = size();
+  pool_.run(n, [&](int, int begin, int end) {
+    for (auto i = static_cast<size_t>(begin); i < static_cast<size_t>(end); ++i) {
+      agents::NeighbourFilter& f = agents_[i].neighbours();
+      for (size_t j = 0; j < f.size(); ++j) {
+        const auto w = f.want(j, k);
+        if (w.step < 0 || w.dropped) continue;
+        const auto& h = history_[static_cast<size_t>(f.neighbour_id(j) - 1)];
+        const std::int64_t back = k - w.step;  // 0 = this step
+        f.deliver(j, w.step, h[h.size() - 1 - static_cast<size_t>(back)]);
+      }
+      const UavState& measured = plant_.state(static_cast<int>(i));
+      // A lost state sample also loses its word on whether the last command was applied.
+      const bool state_lost = agents_[i].state_dropped(k);
+      outputs_[i] = agents_[i].step(k, state_lost ? nullptr : &measured, state_lost || fresh_[i] != 0);
+      w_true_[i] = plant_.uncertainty(static_cast<int>(i));
     }
-    const UavState measured = plant_.state(static_cast<int>(i));
-    // A lost state sample also loses its word on whether the last command was applied.
-    const bool state_lost = agents_[i].state_dropped(k);
-    const auto out = agents_[i].step(k, state_lost ? nullptr : &measured, state_lost || fresh_[i] != 0);
+  });
+  for (size_t i = 0; i < agents_.size(); ++i) {
+    const agents::UavController::Output& out = outputs_[i];
     if (!out.valid) {
       failure = "UAV " + std::to_string(i + 1) + ": no valid command at step " + std::to_string(k) +
                 " (t = " + std::to_string(plant_.time()) + " s): non-finite " +
@@ -72,7 +83,7 @@ bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& f
     }
     monitor::PlantSide p;
     p.state = plant_.state(static_cast<int>(i));
-    p.w_true = plant_.uncertainty(static_cast<int>(i));
+    p.w_true = w_true_[i];
     // 3. What the plant applies: a validated, delivered command, else held or failsafe.
     const bool delivered = !arbiter_.command_dropped(static_cast<int>(i), k);
     const auto verdict = arbiter_.validate(static_cast<int>(i) + 1, k, out.motor_forces, k);
@@ -86,10 +97,15 @@ bool SwarmSimulation::step(std::span<monitor::UavRecord> records, std::string& f
     const monitor::ControllerSide c = controller_side(out);
     monitor::build_record(p, &c, records[i]);
   }
-  if (!plant_.step(applied_)) {
+  // 4. The airframes, on the pool; committed only if every chunk's states are finite.
+  pool_.run(n, [&](int chunk, int begin, int end) {
+    finite_[static_cast<size_t>(chunk)] = plant_.integrate(begin, end, applied_);
+  });
+  if (std::find(finite_.begin(), finite_.end(), 0) != finite_.end()) {
     failure = "plant state became non-finite after step " + std::to_string(k);
     return false;
   }
+  plant_.commit();
   return true;
 }
 

@@ -9,6 +9,9 @@
 //      the plant integrates [t_k, t_{k+1}].
 // The agent adapter, the plant adapter and this class use the same FaultModel, NeighbourFilter and
 // CommandArbiter, so the DDS run decides exactly as this one does.
+// The agents' steps of 2 and the airframes of 3 are independent of each other, and run on a StepPool of
+// `threads`; the arbiter's decisions and the records are made in UAV order on the calling thread.  The
+// files are the same for any number of threads.
 #include <cstdint>
 #include <deque>
 #include <span>
@@ -22,12 +25,18 @@
 #include "monitor/uav_record.hpp"
 #include "plant/command_arbiter.hpp"
 #include "plant/swarm_plant.hpp"
+#include "sim/step_pool.hpp"
 
 namespace hfc::sim {
 
 class SwarmSimulation {
  public:
-  explicit SwarmSimulation(const Scenario& scenario);
+  /// threads: the StepPool's, the caller included (sim/step_pool.hpp, simulation_threads).
+  explicit SwarmSimulation(const Scenario& scenario, int threads = 1);
+
+  int threads() const { return pool_.threads(); }
+  /// The pool the steps run on, for other per-UAV work between steps (the recorder's rows).
+  StepPool& pool() { return pool_; }
 
   int size() const { return plant_.size(); }
   std::int64_t next_step() const { return plant_.step_index(); }
@@ -49,6 +58,10 @@ class SwarmSimulation {
   std::int64_t history_depth_ = 1;
   std::vector<Vec4> applied_;
   std::vector<char> fresh_;  ///< the plant applied UAV i's own command last step
+  std::vector<agents::UavController::Output> outputs_;  ///< of this step, per UAV
+  std::vector<Vec6> w_true_;  ///< of this step, per UAV: the plant's true uncertainty (for the record)
+  std::vector<char> finite_;  ///< per chunk of the plant's step: its states are finite
+  StepPool pool_;
 };
 
 /// The controller's side of a record (monitor::build_record), from a step's output.

@@ -32,6 +32,23 @@ printf 'extends: %s\nsimulation: {record_every: 0.001, duration: 3.0, bound_wind
 "$sim" --config "$tmp/full.yaml" --out "$tmp/full" --quiet > "$tmp/full.txt" 2>&1 || fail "full-rate run: $(cat "$tmp/full.txt")"
 /usr/bin/python3 "$src/tests/integration/run_consistency.py" "$tmp/full" || fail "full-rate run inconsistent"
 
+# --threads: the files are byte for byte the same on 1 and 2 threads, faults included (sim/step_pool.hpp).
+for t in 1 2; do
+  "$sim" --config "$src/config/dropout_demo.yaml" --duration 12 --threads $t --out "$tmp/threads$t" --quiet > "$tmp/threads$t.txt" 2>&1 \
+    || fail "--threads $t exited $?: $(cat "$tmp/threads$t.txt")"
+done
+cmp -s "$tmp/threads1/timeseries.csv" "$tmp/threads2/timeseries.csv" || fail "--threads 2 wrote another timeseries.csv than --threads 1"
+cmp -s "$tmp/threads1/early_inputs.csv" "$tmp/threads2/early_inputs.csv" || fail "--threads 2 wrote another early_inputs.csv"
+/usr/bin/python3 - "$tmp/threads1/summary.json" "$tmp/threads2/summary.json" <<'PY' || fail "--threads 2 wrote another summary.json"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for s in (a, b):
+    del s["wall_time_s"], s["provenance"]
+assert a == b and a["faults"], (a, b)
+PY
+"$sim" --config "$src/config/paper.yaml" --threads 65 --out "$tmp/t65" > "$tmp/t65.txt" 2>&1; rc=$?
+[ $rc -eq 2 ] && grep -q -- "--threads" "$tmp/t65.txt" || fail "--threads 65 exited $rc: $(cat "$tmp/t65.txt")"
+
 # A bad config exits 2 and names file, key and reason.
 sed 's/mass: 2.08/mass: -1/' "$src/config/paper.yaml" > "$tmp/bad.yaml"
 "$sim" --config "$tmp/bad.yaml" --out "$tmp/bad" > "$tmp/bad.txt" 2>&1; rc=$?

@@ -1,1 +1,2 @@
 hfc_unit_test(hfc_simulation_test SOURCES swarm_simulation_test.cpp LIBS hfc_simulation hfc_config)
+hfc_unit_test(hfc_step_pool_test SOURCES step_pool_test.cpp LIBS hfc_simulation)

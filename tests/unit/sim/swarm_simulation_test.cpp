@@ -46,5 +46,33 @@ TEST(SwarmSimulation, IsDeterministic) {
   }
 }
 
+TEST(SwarmSimulation, EqualsItselfOnAnyNumberOfThreadsUnderFaults) {
+  // The dropout demo's faults (state, command and edge loss, held commands, failsafes, restarts) over its
+  // first 16 s: every record of every step is bitwise the same with 1, 2 and 3 threads.
+  const Scenario s = load_scenario(std::string(HFC_SOURCE_DIR) + "/config/dropout_demo.yaml");
+  SwarmSimulation one(s, 1), two(s, 2), three(s, 3);
+  EXPECT_EQ(two.threads(), 2);
+  const auto n = static_cast<size_t>(s.size());
+  std::vector<monitor::UavRecord> r1(n), r2(n), r3(n);
+  std::string f1, f2, f3;
+  for (int k = 0; k < 16000; ++k) {
+    ASSERT_TRUE(one.step(r1, f1)) << f1;
+    ASSERT_TRUE(two.step(r2, f2)) << f2;
+    ASSERT_TRUE(three.step(r3, f3)) << f3;
+    for (size_t i = 0; i < n; ++i)
+      for (const auto* r : {&r2[i], &r3[i]}) {
+        ASSERT_EQ(r->state.x, r1[i].state.x) << "step " << k << " UAV " << i + 1;
+        ASSERT_EQ(r->motor_forces, r1[i].motor_forces) << "step " << k << " UAV " << i + 1;
+        ASSERT_EQ(r->thrust, r1[i].thrust) << "step " << k << " UAV " << i + 1;
+        ASSERT_EQ(r->w_hat, r1[i].w_hat) << "step " << k << " UAV " << i + 1;
+        ASSERT_EQ(r->w_true, r1[i].w_true) << "step " << k << " UAV " << i + 1;
+        ASSERT_TRUE(r->status == r1[i].status) << "step " << k << " UAV " << i + 1;
+      }
+  }
+  EXPECT_EQ(one.fault_report().to_json(), two.fault_report().to_json());
+  EXPECT_EQ(one.fault_report().to_json(), three.fault_report().to_json());
+  EXPECT_GT(one.fault_report().to_json().dump().size(), 0u);
+}
+
 }  // namespace
 }  // namespace hfc::sim
