@@ -17,6 +17,16 @@ struct SecurityFiles {
   std::array<const std::string*, 5> all() const&& = delete;
 };
 
+/// The environment variable that names the credentials directory, over the scenario's dds.security.
+inline constexpr const char* kSecurityEnv = "HFC_DDS_SECURITY";
+
+/// The credentials directory in effect: `env` (the value of kSecurityEnv, may be null) when set and not
+/// empty, else `configured` (dds.security).  Empty: no DDS Security.  The participants
+/// (dds::security_dir) and hfc_launch's check before it starts anything decide by this one rule.
+inline std::string security_dir(const char* env, const std::string& configured) {
+  return env && *env ? std::string(env) : configured;
+}
+
 /// Participant `name`'s credential files in directory `dir`.
 inline SecurityFiles security_files(const std::string& dir, const std::string& name) {
   const std::string d = dir.empty() || dir.back() == '/' ? dir : dir + "/";

@@ -137,8 +137,7 @@ int main(int argc, char** argv) {
     }
     // DDS Security: every child's credentials are there before any child starts (each child checks them
     // again, and Fast DDS verifies them); a child without its own would fail alone, the others waiting for it.
-    const char* env_security = std::getenv("HFC_DDS_SECURITY");
-    const std::string security = env_security && *env_security ? env_security : scenario->dds.security;
+    const std::string security = hfc::security_dir(std::getenv(hfc::kSecurityEnv), scenario->dds.security);
     if (!security.empty()) {
       if (with_server) {
         // Measured 2026-12-24 (docs/security.md): a server given the credentials in its XML profile aborted

@@ -217,7 +217,7 @@ std::string participant_profile(const DdsConfig& cfg) { return "hfc_" + cfg.tran
 
 std::string bound_address(const DdsConfig& cfg) { return env_or("HFC_DDS_ADDRESS", cfg.address); }
 
-std::string security_dir(const DdsConfig& cfg) { return env_or("HFC_DDS_SECURITY", cfg.security); }
+std::string security_dir(const DdsConfig& cfg) { return hfc::security_dir(std::getenv(kSecurityEnv), cfg.security); }
 
 bool interface_up(const DdsConfig& cfg) {
   if (cfg.transport != "udp") return true;

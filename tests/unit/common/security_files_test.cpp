@@ -27,5 +27,13 @@ TEST(SecurityFiles, ATrailingSlashOrARelativeDirectoryChangesNothingElse) {
   EXPECT_EQ(security_files("run/creds", "monitor").key, "run/creds/monitor/key.pem");
 }
 
+TEST(SecurityFiles, TheEnvironmentOverridesTheScenarioUnlessEmpty) {
+  EXPECT_STREQ(kSecurityEnv, "HFC_DDS_SECURITY");
+  EXPECT_EQ(security_dir("/env/creds", "cfg/creds"), "/env/creds");
+  EXPECT_EQ(security_dir("", "cfg/creds"), "cfg/creds");  // set but empty: as unset
+  EXPECT_EQ(security_dir(nullptr, "cfg/creds"), "cfg/creds");
+  EXPECT_EQ(security_dir(nullptr, ""), "");  // no DDS Security
+}
+
 }  // namespace
 }  // namespace hfc
