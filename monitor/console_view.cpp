@@ -41,6 +41,16 @@ std::vector<size_t> worst_rows(const std::vector<double>& badness, int room) {
   return rows;
 }
 
+std::vector<size_t> rows_not_shown(size_t n, const std::vector<size_t>& shown) {
+  std::vector<bool> is_shown(n, false);
+  for (size_t i : shown)
+    if (i < n) is_shown[i] = true;
+  std::vector<size_t> rest;
+  for (size_t i = 0; i < n; ++i)
+    if (!is_shown[i]) rest.push_back(i);
+  return rest;
+}
+
 double uav_badness(const ConsoleSnapshot::Uav& u) {
   // A held or failsafe UAV outranks any position error (errors stay far below 1e9 m).
   return (u.status == UavStatus::kFlying ? 0.0 : 1e9 * static_cast<double>(u.status)) + u.pos_err;
@@ -169,13 +179,11 @@ void CursesView::draw(const ConsoleSnapshot& s) {
   }
   if (shown_uavs.size() < s.uavs.size() && y < H) {
     // The rest: how many, how they fly, and their largest position error.
-    std::vector<bool> shown(s.uavs.size(), false);
-    for (size_t i : shown_uavs) shown[i] = true;
-    size_t rest = 0, flying = 0;
+    const std::vector<size_t> others = rows_not_shown(s.uavs.size(), shown_uavs);
+    const size_t rest = others.size();
+    size_t flying = 0;
     double max_err = 0.0;
-    for (size_t i = 0; i < s.uavs.size(); ++i) {
-      if (shown[i]) continue;
-      ++rest;
+    for (size_t i : others) {
       flying += s.uavs[i].status == UavStatus::kFlying;
       max_err = std::max(max_err, s.uavs[i].pos_err);
     }
@@ -217,9 +225,7 @@ void CursesView::draw(const ConsoleSnapshot& s) {
   }
   if (shown_edges.size() < s.edges.size() && shown_rows > 0) {
     std::size_t alive = 0;
-    std::vector<bool> shown(s.edges.size(), false);
-    for (size_t k : shown_edges) shown[k] = true;
-    for (size_t k = 0; k < s.edges.size(); ++k) alive += !shown[k] && s.edges[k].state == EdgeState::kAlive;
+    for (size_t k : rows_not_shown(s.edges.size(), shown_edges)) alive += s.edges[k].state == EdgeState::kAlive;
     const int slot = slots - 1;
     char b[64];
     std::snprintf(b, sizeof b, "+%zu more edges (%zu alive)", s.edges.size() - shown_edges.size(), alive);

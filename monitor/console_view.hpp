@@ -46,6 +46,9 @@ class LineView : public ConsoleView {
 /// console's UAV and edge tables of a large swarm (100 UAVs in 80x24).
 std::vector<size_t> worst_rows(const std::vector<double>& badness, int room);
 
+/// The rows of 0..n-1 that `shown` (worst_rows') leaves out, in index order: what an aggregate row sums up.
+std::vector<size_t> rows_not_shown(size_t n, const std::vector<size_t>& shown);
+
 /// A UAV's badness for worst_rows: any status other than flying first, then the position error.
 double uav_badness(const ConsoleSnapshot::Uav& u);
 /// An edge's: LOST, then STALE, then the age of its newest sample.

@@ -59,6 +59,18 @@ TEST(WorstRows, AllInTheirOrderWhenTheyFit) {
   EXPECT_TRUE(worst_rows({0.3}, 0).empty());
 }
 
+TEST(WorstRows, RowsNotShownAreTheRestInIndexOrder) {
+  EXPECT_EQ(rows_not_shown(5, {3, 0}), (std::vector<size_t>{1, 2, 4}));
+  EXPECT_TRUE(rows_not_shown(3, {2, 1, 0}).empty());
+  EXPECT_EQ(rows_not_shown(3, {}), (std::vector<size_t>{0, 1, 2}));
+  // With worst_rows: what is shown and what is aggregated make up every row exactly once.
+  const std::vector<double> bad{0.1, 0.9, 0.5, 0.7, 0.2, 0.3};
+  const auto shown = worst_rows(bad, 3);
+  const auto rest = rows_not_shown(bad.size(), shown);
+  EXPECT_EQ(shown.size() + rest.size(), bad.size());
+  EXPECT_EQ(rest, (std::vector<size_t>{0, 2, 4, 5}));
+}
+
 TEST(WorstRows, TheWorstFirstAndOneRowLeftForTheRestWhenTheyDoNot) {
   // Given 6 items and 4 rows: the 3 worst, worst first, ties to the lower index; row 4 is the aggregate's
   EXPECT_EQ(worst_rows({0.1, 0.5, 0.2, 0.5, 0.05, 0.3}, 4), (std::vector<size_t>{1, 3, 5}));
