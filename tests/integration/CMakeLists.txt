@@ -53,7 +53,7 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(hostile_secure 126 300 hostile_secure)
   # Several "hosts": network namespaces the tests create and remove (skipped, code 77, without root).
   set(HFC_NETNS_TEST /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/dds/netns_test.py ${PROJECT_BINARY_DIR}/bin)
-  foreach(netns_case multihost:116 netloss:120 netfaults:119 secure_multihost:125)
+  foreach(netns_case multihost:116 netloss:120 netfaults:119 secure_multihost:125 generated:129)
     string(REPLACE ":" ";" parts ${netns_case})
     list(GET parts 0 case)
     list(GET parts 1 domain)

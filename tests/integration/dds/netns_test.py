@@ -19,6 +19,10 @@ cannot be created (not root, no `ip netns`), it prints why and exits 77, which c
               participant is rebuilt as one) and UAV 3 in its own.  Agents cut off for dds.rebuild_after (6 s here) rebuild their
               participants: the discovery server can keep one without its endpoints (README).
   secure_multihost  DDS Security on 3 hosts with simple discovery: the 20 s flight equals hfc_sim's.
+  generated   a generated 24-UAV scenario (hfc_scenario: a random strongly connected graph of in-degree 3, so
+              most edges cross hosts) with a discovery server: UAVs 1-12 on one host in agent containers of 6,
+              13-24 on another in containers of 4: the 10 s flight equals hfc_sim's, and every agent container
+              reports its UAVs' in-neighbours as the scenario's graph says.
 """
 import contextlib
 import json
@@ -352,7 +356,78 @@ def secure_multihost(bin_dir, domain):
                                      time.time() - t0))
 
 
-CASES = {"multihost": multihost, "netloss": netloss, "netfaults": netfaults, "secure_multihost": secure_multihost}
+def generated(bin_dir, domain):
+    """Issue 12, item 5: a generated scenario across hosts, its agents in containers (hfc_launch
+    --agents-per-process) as a user would split them over machines, with a discovery server."""
+    n, duration = 24, 10
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = os.path.join(tmp, "n24.yaml")
+        made = subprocess.run([os.path.join(bin_dir, "hfc_scenario"), "-n", str(n), "--graph", "random", "--degree",
+                               "3", "--seed", "7", "--base", PAPER, "--out", cfg], capture_output=True, text=True)
+        check(made.returncode == 0, "hfc_scenario: " + made.stderr)
+        sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", cfg, "--duration", str(duration), "--out",
+                              os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
+        check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
+        # The graph's rows (agent i hears j when a_ij != 0), to count the edges that cross hosts.
+        import yaml
+        adjacency = yaml.safe_load(open(cfg))["graph"]["adjacency"]
+        host_of = lambda i: "a" if i <= 12 else "b"
+        edges = [(i, j) for i in range(1, n + 1) for j in range(1, n + 1) if adjacency[i - 1][j - 1]]
+        crossing = sum(1 for i, j in edges if host_of(i) != host_of(j))
+        check(crossing > 0, "no edge of the generated graph crosses the hosts: the case tests nothing across them")
+        with Hosts("10.77.5", Swarm.DS_HOSTS) as hosts, harness.Procs() as procs:
+            t0 = time.time()
+            launch = os.path.join(bin_dir, "hfc_launch")
+            common = ["--config", cfg, "--transport", "udp", "--domain", str(domain), "--duration", str(duration)]
+            locator = "%s:11811" % hosts.addr["ds"]
+            procs.start("launch-ds", hosts.cmd("ds", {"HFC_DDS_ADDRESS": hosts.addr["ds"]},
+                                               [launch] + common + ["--discovery-server", "--only", "server"]), tmp)
+            harness.wait_until(lambda: "Server is running" in open(os.path.join(tmp, "launch-ds.log")).read(),
+                               "the discovery server", procs, 30)
+            out = os.path.join(tmp, "dds")
+            layout = [("plant", "plant,monitor", ["--out", out, "--quiet"]),
+                      ("agents_a", ",".join(str(i) for i in range(1, 13)), ["--agents-per-process", "6"]),
+                      ("agents_b", ",".join(str(i) for i in range(13, n + 1)), ["--agents-per-process", "4"])]
+            for host, only, extra in layout:
+                env = {"HFC_DDS_ADDRESS": hosts.addr[host], "FASTDDS_DEFAULT_PROFILES_FILE": PROFILES,
+                       "ROS_DISCOVERY_SERVER": locator}
+                procs.start("launch-" + host, hosts.cmd(host, env, [launch] + common + ["--only", only] + extra), tmp)
+            codes = procs.wait_all_but(["launch-ds"], 900)
+            for name, code in codes.items():
+                check(code == 0, "%s exited %s:\n%s" % (name, code, harness.tail(os.path.join(tmp, name + ".log"))))
+            ds = next(p for p in procs.procs if p.hfc_name == "launch-ds")
+            ds.send_signal(signal.SIGTERM)
+            ds.wait(15)
+            wall = time.time() - t0
+            worst, rows = harness.compare_runs(os.path.join(tmp, "sim"), out)
+            steps = json.load(open(os.path.join(out, "summary.json")))["steps"]
+            check(steps == duration * 1000, "%d steps, expected %d" % (steps, duration * 1000))
+            plant_log = open(os.path.join(tmp, "launch-plant.log")).read()
+            ready = re.search(r"all %d agents ready ([0-9.]+) s after" % n, plant_log)
+            check(ready, "no 'all %d agents ready' line in the plant's log:\n%s" % (n, plant_log[-2000:]))
+            # Each container: its processes, by the launcher's log (2 on agents_a, 3 on agents_b).
+            groups = {}
+            for host in ("agents_a", "agents_b"):
+                text = open(os.path.join(tmp, "launch-%s.log" % host)).read()
+                groups[host] = sorted(set(re.findall(r"started agents-(\d+-\d+)", text)))
+            check(groups == {"agents_a": ["1-6", "7-12"], "agents_b": ["13-16", "17-20", "21-24"]},
+                  "agent containers started: %s" % groups)
+            # Each agent subscribed to its in-neighbours, as row i of the generated graph says ("[agents-1-6] time
+            # [agent-3] [info] ready: 3 in-neighbour(s), ...").
+            text = "".join(open(os.path.join(tmp, "launch-%s.log" % h)).read() for h in ("agents_a", "agents_b"))
+            heard = {int(i): int(k) for i, k in re.findall(r"\[agent-(\d+)\] \[info\] ready: (\d+) in-neighbour", text)}
+            want = {i: sum(1 for j in range(1, n + 1) if adjacency[i - 1][j - 1]) for i in range(1, n + 1)}
+            check(heard == want, "in-neighbours per agent: %s, the graph's: %s" % (heard, want))
+            print("generated %d-UAV scenario (random graph, in-degree 3, %d edges, %d across hosts), discovery server "
+                  "%s; agents %s on %s and %s on %s: all %d agents ready %s s after the plant started; %d rows equal "
+                  "to hfc_sim, max relative difference %.3g; %.0f s wall (start-up included), %.0f steps/s" % (
+                      n, len(edges), crossing, locator, ",".join(groups["agents_a"]), hosts.addr["agents_a"],
+                      ",".join(groups["agents_b"]), hosts.addr["agents_b"], n, ready.group(1), rows, worst, wall,
+                      steps / wall))
+
+
+CASES = {"multihost": multihost, "netloss": netloss, "netfaults": netfaults, "secure_multihost": secure_multihost,
+         "generated": generated}
 
 def on_sigterm(signum, frame):
     raise SystemExit(128 + signum)  # unwinds the with-blocks: processes reaped, namespaces removed
