@@ -31,7 +31,9 @@ StepAssembler::Pending& StepAssembler::at(std::int64_t k) {
 }
 
 void StepAssembler::on_telemetry(TelemetryStep t) {
-  if (static_cast<int>(t.uavs.size()) != p_.n_uavs || t.step < next_ || t.step >= p_.total_steps) return;
+  if (static_cast<int>(t.uavs.size()) != p_.n_uavs || t.step < 0 || t.step >= p_.total_steps) return;
+  telemetry_past_ = std::max(telemetry_past_, t.step);
+  if (t.step < next_) return;
   if (t.agent_lost.size() != t.uavs.size()) t.agent_lost.assign(t.uavs.size(), 0);
   const std::int64_t k = t.step;
   at(k).telemetry = std::move(t);
@@ -39,7 +41,10 @@ void StepAssembler::on_telemetry(TelemetryStep t) {
 
 void StepAssembler::on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c) {
   const int i = uav_id - 1;
-  if (i < 0 || i >= p_.n_uavs || step < next_ || step >= p_.total_steps) return;
+  if (i < 0 || i >= p_.n_uavs || step < 0 || step >= p_.total_steps) return;
+  if (diag_past_.empty()) diag_past_.assign(static_cast<size_t>(p_.n_uavs), -1);
+  diag_past_[static_cast<size_t>(i)] = std::max(diag_past_[static_cast<size_t>(i)], step);
+  if (step < next_) return;
   Pending& p = at(step);
   if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
   p.diag[static_cast<size_t>(i)] = c;
@@ -60,6 +65,15 @@ bool StepAssembler::complete(const Pending& p) const {
   for (int i = 0; i < p_.n_uavs; ++i)
     if (!p.diag[static_cast<size_t>(i)] && !p.telemetry->agent_lost[static_cast<size_t>(i)]) return false;
   return true;  // what is missing belongs to agents the plant no longer waits for
+}
+
+bool StepAssembler::settled(std::int64_t k, const Pending& p) const {
+  if (!p.telemetry) return false;
+  for (int i = 0; i < p_.n_uavs; ++i) {
+    const auto u = static_cast<size_t>(i);
+    if (!p.diag[u] && !p.telemetry->agent_lost[u] && (diag_past_.empty() || diag_past_[u] <= k)) return false;
+  }
+  return true;  // each missing one's writer has sent a later step: in order per writer, it never comes
 }
 
 bool StepAssembler::plant_ended() const {
@@ -138,6 +152,24 @@ StepAssembler::Result StepAssembler::poll(Seconds now) {
       if (it != pending_.end() && complete(it->second)) {
         take(it, false, r);
         continue;
+      }
+      // What the writers have passed never comes (RELIABLE: in order per writer): a step whose missing
+      // diagnostics are those of agents that have sent a later step is recorded partial, and steps
+      // without telemetry before a later step's telemetry are a gap, without waiting to be stuck.
+      if (it != pending_.end() && settled(next_, it->second)) {
+        take(it, true, r);
+        continue;
+      }
+      if ((it == pending_.end() || !it->second.telemetry) && telemetry_past_ > next_) {
+        auto resume = pending_.upper_bound(next_);
+        while (resume != pending_.end() && !resume->second.telemetry) ++resume;
+        if (resume != pending_.end()) {
+          gaps_.emplace_back(next_, resume->first);
+          r.gaps.emplace_back(next_, resume->first);
+          pending_.erase(pending_.begin(), resume);
+          next_ = resume->first;
+          continue;
+        }
       }
       if (!stuck && !quick) break;
       auto later = pending_.upper_bound(next_);

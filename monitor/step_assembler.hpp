@@ -1,17 +1,23 @@
 #pragma once
 // The monitor's side of the protocol, as a pure state machine: the plant's telemetry and the agents'
-// diagnostics in (by step, in any order and batching), complete steps out in step order, and the
-// decisions about what will never come.  No DDS and no clock; the monitor node feeds it and records
-// what it hands out.
+// diagnostics in (by step and batched; each writer's in order, the writers' in any order), complete
+// steps out in step order, and the decisions about what will never come.  No DDS and no clock; the
+// monitor node feeds it and records what it hands out.
 //
 //   complete   a step is complete when its telemetry is here and every agent's diagnostics are, except
 //              those of agents the plant no longer waits for (agent_lost in the telemetry).
+//   passed     the record streams are RELIABLE, so each writer's samples arrive in order: what a writer
+//              has passed never comes.  At once, without waiting to be stuck:
+//                - a step whose telemetry is here, and whose missing diagnostics are all of agents whose
+//                  diagnostics of a later step are here, is recorded without them (a partial step: those
+//                  UAVs' controller fields keep their last values; an agent restarted or rebuilt writes
+//                  afresh from its rejoin, and a monitor rebuilt hears each writer from its new match);
+//                - steps without telemetry before a later step's telemetry are a gap (a monitor paused past
+//                  the participant lease: the writers drop it, match it again, and being VOLATILE never
+//                  resend what it missed).
 //   give up    stuck (no step recorded for step_timeout, or the plant has ended), while a later step's
-//              telemetry is here (samples arrive in order per writer, so nothing older is still coming):
-//                - a step whose telemetry is here is recorded without the diagnostics that are missing
-//                  (a partial step: those UAVs' controller fields keep their last values);
-//                - steps without telemetry are a gap (a monitor paused past the participant lease: the
-//                  writers drop it, match it again, and being VOLATILE never resend what it missed).
+//              telemetry is here, a step whose telemetry is here is recorded without the diagnostics
+//              still missing (of agents whose writers have sent nothing later).
 //   rebuild    flying, no step recorded for rebuild_after (and no plant status saying it waits) while the
 //              plant has not ended: the node rebuilds its participant, once per rebuild_after.  A plant
 //              stopped past the participant lease can drop the monitor for good (Fast DDS 2.9 rediscovers it
@@ -126,6 +132,7 @@ class StepAssembler {
 
   Pending& at(std::int64_t k);
   bool complete(const Pending& p) const;
+  bool settled(std::int64_t k, const Pending& p) const;
   bool plant_ended() const;
   void take(std::map<std::int64_t, Pending>::iterator it, bool partial, Result& r);
   Result finish(Result r, int code, const std::string& failure, Seconds now);
@@ -144,6 +151,8 @@ class StepAssembler {
   Seconds plant_heard_ = -1e9;
   Seconds rebuilt_at_ = -1e9;
   std::map<int, AgentPhase> agents_;
+  std::int64_t telemetry_past_ = -1;    ///< the latest step whose telemetry came
+  std::vector<std::int64_t> diag_past_;  ///< per UAV: the latest step whose diagnostics came
 };
 
 }  // namespace hfc::monitor

@@ -607,9 +607,17 @@ def monitor_pause(bin_dir, domain):
         whole = [r for r in dds_rows if not any(t0 <= r[0] < t1 for t0, t1 in partial)]
         worst = max(harness.row_difference(by_t[round(r[0] * 1000)], r) for r in whole)
         check(worst <= 1e-9, "recorded rows differ from hfc_sim's by %.3g" % worst)
-        print("monitor stopped at t = %.2f s for 8 s: gaps %s (%d steps) given up and named; %d rows recorded, %d "
-              "recorded without some diagnostics (%s); the others equal hfc_sim's (max relative difference %.3g)" % (
-                  stopped_at, gaps, s["missing_steps"], len(dds_rows), len(dds_rows) - len(whole), partial, worst))
+        # When it recorded again: its first "never arrived" line after the resume (wall clock, as logged).
+        again = "?"
+        m = re.search(r"(?m)^\[(\d\d):(\d\d):(\d\d)\.(\d{3})\] (?:\[\S+\] )?\[warning\] steps \d+ to \d+ .* never arrived", log)
+        if m:
+            lt = time.localtime(resumed)
+            at = int(m.group(1)) * 3600 + int(m.group(2)) * 60 + int(m.group(3)) + int(m.group(4)) / 1e3
+            again = "%.1f s" % ((at - (lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + resumed % 1)) % 86400)
+        print("monitor stopped at t = %.2f s for 8 s: gaps %s (%d steps) given up and named, recording again %s after "
+              "the resume; %d rows recorded, %d recorded without some diagnostics (%s); the others equal hfc_sim's "
+              "(max relative difference %.3g)" % (stopped_at, gaps, s["missing_steps"], again, len(dds_rows),
+                                                  len(dds_rows) - len(whole), partial, worst))
 
 
 def diverged(bin_dir, domain):

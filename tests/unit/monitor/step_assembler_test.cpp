@@ -54,11 +54,14 @@ class StepAssemblerTest : public testing::Test {
 };
 
 TEST_F(StepAssemblerTest, HandsOutCompleteStepsInOrderWhateverOrderTheyCameIn) {
-  whole(1);
-  EXPECT_TRUE(a.poll(now).steps.empty());  // step 0 missing
-  whole(0);
-  a.on_telemetry(telemetry(2));
-  a.on_diagnostics(1, 2, diag(2, 1));
+  // Each writer's samples come in order (RELIABLE), the writers' in any order: UAV 1's agent a batch
+  // ahead of the plant's telemetry, UAVs 2 and 3 behind it.
+  for (std::int64_t k = 0; k <= 2; ++k) a.on_diagnostics(1, k, diag(k, 1));
+  EXPECT_TRUE(a.poll(now).steps.empty());  // no telemetry yet
+  for (std::int64_t k = 0; k <= 2; ++k) a.on_telemetry(telemetry(k));
+  EXPECT_TRUE(a.poll(now).steps.empty());  // UAVs 2 and 3 have sent nothing yet
+  for (int i = kN; i >= 2; --i)
+    for (std::int64_t k = 0; k <= 1; ++k) a.on_diagnostics(i, k, diag(k, i));
   const auto r = a.poll(now);
   ASSERT_EQ(r.steps.size(), 2u);  // step 2 lacks two agents' diagnostics
   EXPECT_EQ(r.steps[0].telemetry.step, 0);
@@ -95,27 +98,70 @@ TEST_F(StepAssemblerTest, AStepIsCompleteWithoutTheDiagnosticsOfALostAgent) {
 }
 
 TEST_F(StepAssemblerTest, StuckForAStepTimeoutItRecordsWithoutDiagnosticsThatNeverCame) {
+  // Step 1's diagnostics of UAVs 2 and 3 never come, and those agents send nothing later: they may still
+  // come until the monitor is stuck.
   whole(0);
   a.on_telemetry(telemetry(1));
-  a.on_diagnostics(1, 1, diag(1, 1));  // UAV 2's and 3's of step 1 never come
-  whole(2);
+  a.on_diagnostics(1, 1, diag(1, 1));
+  a.on_telemetry(telemetry(2));
+  a.on_diagnostics(1, 2, diag(2, 1));
   EXPECT_EQ(advance(now + 9.9), (std::vector<std::int64_t>{0}));
-  EXPECT_EQ(advance(now + 0.2), (std::vector<std::int64_t>{1, 2}));
+  EXPECT_EQ(advance(now + 0.2), (std::vector<std::int64_t>{1}));  // step 2 has no later telemetry yet
   EXPECT_EQ(a.partial_steps(), 1u);
   EXPECT_EQ(a.partial_ranges(), (std::vector<std::pair<std::int64_t, std::int64_t>>{{1, 2}}));
   EXPECT_TRUE(a.gaps().empty());
 }
 
-TEST_F(StepAssemblerTest, StepsWithoutTelemetryAreAGapOnceALaterStepsTelemetryIsHere) {
+TEST_F(StepAssemblerTest, DiagnosticsAWriterHasPassedAreGivenUpAtOnce) {
+  // Each agent's diagnostics arrive in order (RELIABLE): once UAVs 2 and 3 have sent step 2's, their
+  // step 1's never come, and step 1 is recorded without them at once.
   whole(0);
-  for (std::int64_t k = 5; k < 8; ++k) whole(k);  // steps 1..4 never come (the monitor was paused)
-  a.on_diagnostics(1, 3, diag(3, 1));             // a stray diagnostics sample inside the gap
-  EXPECT_EQ(advance(now + 9.9), (std::vector<std::int64_t>{0}));
-  StepAssembler::Result last;
-  EXPECT_EQ(advance(now + 0.2, &last), (std::vector<std::int64_t>{5, 6, 7}));
-  EXPECT_EQ(a.gaps(), (std::vector<std::pair<std::int64_t, std::int64_t>>{{1, 5}}));
+  a.on_telemetry(telemetry(1));
+  a.on_diagnostics(1, 1, diag(1, 1));
+  EXPECT_EQ(a.poll(now).steps.size(), 1u);  // step 0; step 1's may still come
+  whole(2);
+  StepAssembler::Result r = a.poll(now);
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_TRUE(r.steps[0].partial);
+  EXPECT_FALSE(r.steps[0].diag[1].has_value());
+  EXPECT_DOUBLE_EQ(r.steps[0].diag[0]->thrust, 101.0);
+  EXPECT_FALSE(r.steps[1].partial);
+  EXPECT_EQ(r.partial, 1u);
+  // Step 3 lacks UAV 3's, and UAV 3 has sent nothing later: it is waited for, although UAVs 1 and 2 have
+  // moved on, until UAV 3 sends step 4's.
+  for (std::int64_t k = 3; k <= 4; ++k) {
+    a.on_telemetry(telemetry(k));
+    a.on_diagnostics(1, k, diag(k, 1));
+    a.on_diagnostics(2, k, diag(k, 2));
+  }
+  EXPECT_TRUE(a.poll(now + 1.0).steps.empty());
+  a.on_diagnostics(3, 4, diag(4, 3));
+  r = a.poll(now + 1.0);
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_TRUE(r.steps[0].partial);
+  EXPECT_FALSE(r.steps[1].partial);
+  EXPECT_EQ(a.partial_ranges(), (std::vector<std::pair<std::int64_t, std::int64_t>>{{1, 2}, {3, 4}}));
+  EXPECT_TRUE(a.gaps().empty());
+  // Diagnostics from before the next step count as the writer's progress, and are not kept.
+  a.on_diagnostics(1, 2, diag(2, 1));
+  EXPECT_EQ(a.pending(), 0u);
+}
+
+TEST_F(StepAssemblerTest, StepsWithoutTelemetryBeforeALaterStepsTelemetryAreAGapAtOnce) {
+  // The telemetry arrives in order (RELIABLE, one writer): with step 5's here, steps 1..4 never come (the
+  // monitor was paused past the lease, or rebuilt): a gap at once, not after a step timeout.
+  whole(0);
+  for (std::int64_t k = 5; k < 8; ++k) whole(k);
+  a.on_diagnostics(1, 3, diag(3, 1));  // a stray diagnostics sample inside the gap
+  StepAssembler::Result r = a.poll(now);
+  std::vector<std::int64_t> got;
+  for (const auto& st : r.steps) got.push_back(st.telemetry.step);
+  EXPECT_EQ(got, (std::vector<std::int64_t>{0, 5, 6, 7}));
+  EXPECT_EQ(r.gaps, (std::vector<std::pair<std::int64_t, std::int64_t>>{{1, 5}}));
+  EXPECT_EQ(a.gaps(), r.gaps);
   EXPECT_EQ(a.recorded(), 4u);
   EXPECT_EQ(a.pending(), 0u);  // nothing of the gap is kept
+  EXPECT_EQ(a.partial_steps(), 0u);
 }
 
 TEST_F(StepAssemblerTest, NothingIsGivenUpWhileNoLaterTelemetryHasCome) {
@@ -230,9 +276,20 @@ TEST_F(StepAssemblerTest, ASlowRebuildIsNeitherAStopNorALackOfProgress) {
   r = b.poll(now + 16.01);
   EXPECT_FALSE(r.stopped_for);
   EXPECT_FALSE(r.rebuild);
-  b.on_telemetry(telemetry(2));  // step 1 never comes; step 2 does
-  for (int i = 1; i <= kN; ++i) b.on_diagnostics(i, 2, diag(2, i));
-  for (Seconds t = now + 16.02; t < now + 25.0; t += 0.5) ASSERT_TRUE(b.poll(t).gaps.empty()) << t - now;
+  // Step 1's diagnostics of UAVs 2 and 3 never come, and those agents send nothing later: given up once
+  // stuck, a step timeout after the rebuild.
+  for (std::int64_t k = 1; k <= 2; ++k) {
+    b.on_telemetry(telemetry(k));
+    b.on_diagnostics(1, k, diag(k, 1));
+  }
+  std::uint64_t partial = 0;
+  for (Seconds t = now + 16.02; t < now + 27.0; t += 0.5) {
+    partial += b.poll(t).partial;
+    if (t < now + 25.9) {
+      ASSERT_EQ(partial, 0u) << t - now;
+    }
+  }
+  EXPECT_EQ(partial, 1u);
   // Without the report, the 8 s the rebuild took read as a second stop past the lease.
   StepAssembler c({kN, 1000, 10.0, 30.0, 20.0, 4.0}, now);
   c.on_telemetry(telemetry(0));
