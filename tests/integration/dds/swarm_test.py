@@ -547,8 +547,10 @@ def monitor_pause(bin_dir, domain):
     (docs/faults.md).  120 s leave the rebuilt monitor about 25 s of wall time to match again.  The
     ThreadSanitizer tier flew HFC_MONITOR_PAUSE_DURATION=60 until a fresh-clone CI run failed so on 2026-12-23 (the
     monitor heard nothing after its rebuild, the others exited 0); 9 of 10 other TSan rounds passed, in which the
-    rebuilt monitor recorded again 10.5 s after its resume (it gives up the missed steps after a step timeout) and
-    the swarm flew on 80 s after it.  It flies 120 s now, and a failure says when the plant ended after the resume."""
+    rebuilt monitor recorded again 10.5 s after its resume (it gave up the missed steps after a step timeout) and
+    the swarm flew on 80 s after it.  It flies 120 s now, and a failure says when the plant ended after the resume.
+    Since 2026-12-24 the monitor gives up what the writers have passed at once: it records again about 0.2 s
+    after the resume (printed), against 10.3-10.4 s before in the same run."""
     duration = int(os.environ.get("HFC_MONITOR_PAUSE_DURATION", "120"))
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", PAPER, "--duration", str(duration),
