@@ -142,11 +142,17 @@ struct MonitorNode::Impl {
 
   void drain(StepAssembler& a, Seconds now) {
     telemetry.clear();
-    dds::take_all(telemetry_reader, telemetry);
-    for (const msg::PlantTelemetryBatch& b : telemetry) {
+    telemetry_writers.clear();
+    dds::take_all(telemetry_reader, telemetry, &telemetry_writers);
+    for (std::size_t j = 0; j < telemetry.size(); ++j) {
+      const msg::PlantTelemetryBatch& b = telemetry[j];
       if (!b.steps().empty())
         log->debug("telemetry: steps {}..{}", b.steps().front().step(), b.steps().back().step());
-      for (const msg::PlantTelemetry& m : b.steps()) a.on_telemetry(telemetry_step(m, b));
+      for (const msg::PlantTelemetry& m : b.steps()) {
+        TelemetryStep t = telemetry_step(m, b);
+        t.writer = telemetry_writers[j];
+        a.on_telemetry(std::move(t));
+      }
       step_rate = b.step_rate();
     }
     for (int i = 0; i < n; ++i) {
@@ -332,6 +338,7 @@ struct MonitorNode::Impl {
   dds::ForwardingListener listener;
 
   std::vector<msg::PlantTelemetryBatch> telemetry;
+  std::vector<std::uint64_t> telemetry_writers;  ///< telemetry[j]'s writer (dds::writer_of)
   std::vector<msg::AgentDiagnosticsBatch> diagnostics;
   std::vector<msg::PlantStatus> plant_statuses;
   std::vector<msg::AgentStatus> agent_statuses;

@@ -32,7 +32,8 @@ StepAssembler::Pending& StepAssembler::at(std::int64_t k) {
 
 void StepAssembler::on_telemetry(TelemetryStep t) {
   if (static_cast<int>(t.uavs.size()) != p_.n_uavs || t.step < 0 || t.step >= p_.total_steps) return;
-  telemetry_past_ = std::max(telemetry_past_, t.step);
+  if (!plant_writer_) plant_writer_ = t.writer;
+  if (t.writer == *plant_writer_) telemetry_past_ = std::max(telemetry_past_, t.step);
   if (t.step < next_) return;
   if (t.agent_lost.size() != t.uavs.size()) t.agent_lost.assign(t.uavs.size(), 0);
   const std::int64_t k = t.step;
@@ -83,6 +84,10 @@ bool StepAssembler::plant_ended() const {
 void StepAssembler::take(std::map<std::int64_t, Pending>::iterator it, bool partial, Result& r) {
   Step s;
   s.telemetry = std::move(*it->second.telemetry);
+  if (plant_writer_ != s.telemetry.writer) {  // e.g. a restarted plant, given up to once stuck
+    plant_writer_ = s.telemetry.writer;
+    telemetry_past_ = s.telemetry.step;
+  }
   s.diag = std::move(it->second.diag);
   s.partial = partial;
   if (partial) {

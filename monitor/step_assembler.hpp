@@ -14,7 +14,9 @@
 //                  afresh from its rejoin, and a monitor rebuilt hears each writer from its new match);
 //                - steps without telemetry before a later step's telemetry are a gap (a monitor paused past
 //                  the participant lease: the writers drop it, match it again, and being VOLATILE never
-//                  resend what it missed).
+//                  resend what it missed).  Only the telemetry of the writer of the last recorded step (the
+//                  first writer, before any) counts: a second writer on the topic (a forged or stray sample
+//                  of a later step, without DDS Security) must not make the plant's steps a gap.
 //   give up    stuck (no step recorded for step_timeout, or the plant has ended), while a later step's
 //              telemetry is here, a step whose telemetry is here is recorded without the diagnostics
 //              still missing (of agents whose writers have sent nothing later).
@@ -53,6 +55,7 @@ struct TelemetryStep {
   std::vector<PlantSide> uavs;
   std::vector<char> agent_lost;  ///< per UAV: the plant no longer waits for its agent
   std::uint64_t held_commands = 0, deadline_misses = 0;
+  std::uint64_t writer = 0;  ///< who wrote it (the node: a hash of the writer's GUID)
 };
 
 class StepAssembler {
@@ -151,7 +154,8 @@ class StepAssembler {
   Seconds plant_heard_ = -1e9;
   Seconds rebuilt_at_ = -1e9;
   std::map<int, AgentPhase> agents_;
-  std::int64_t telemetry_past_ = -1;    ///< the latest step whose telemetry came
+  std::int64_t telemetry_past_ = -1;    ///< the latest step whose telemetry came from plant_writer_
+  std::optional<std::uint64_t> plant_writer_;  ///< the writer of the last recorded step's telemetry
   std::vector<std::int64_t> diag_past_;  ///< per UAV: the latest step whose diagnostics came
 };
 

@@ -164,6 +164,36 @@ TEST_F(StepAssemblerTest, StepsWithoutTelemetryBeforeALaterStepsTelemetryAreAGap
   EXPECT_EQ(a.partial_steps(), 0u);
 }
 
+TEST_F(StepAssemblerTest, ASecondTelemetryWritersLaterStepMakesNoGap) {
+  // The plant's writer (1) has sent step 0.  A second writer on the topic (2: a forged sample, or a stray
+  // second plant, without DDS Security) sends step 500: the plant's steps 1..499 are not given up for it.
+  auto from = [](std::int64_t k, std::uint64_t writer) {
+    TelemetryStep t = telemetry(k);
+    t.writer = writer;
+    return t;
+  };
+  auto diags = [this](std::int64_t k) {
+    for (int i = 1; i <= kN; ++i) a.on_diagnostics(i, k, diag(k, i));
+  };
+  a.on_telemetry(from(0, 1));
+  diags(0);
+  a.on_telemetry(from(500, 2));
+  EXPECT_EQ(a.poll(now).steps.size(), 1u);
+  for (std::int64_t k = 1; k <= 2; ++k) {
+    a.on_telemetry(from(k, 1));
+    diags(k);
+  }
+  EXPECT_EQ(advance(now + 1.0), (std::vector<std::int64_t>{1, 2}));
+  EXPECT_TRUE(a.gaps().empty());
+  // The plant's own step 4, its step 3 lost: that is a gap at once.
+  a.on_telemetry(from(4, 1));
+  diags(4);
+  StepAssembler::Result r = a.poll(now + 1.0);
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_EQ(r.steps[0].telemetry.step, 4);
+  EXPECT_EQ(r.gaps, (std::vector<std::pair<std::int64_t, std::int64_t>>{{3, 4}}));
+}
+
 TEST_F(StepAssemblerTest, NothingIsGivenUpWhileNoLaterTelemetryHasCome) {
   whole(0);
   a.on_telemetry(telemetry(1));  // diagnostics of step 1 late, nothing later yet
