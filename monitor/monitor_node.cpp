@@ -157,13 +157,16 @@ struct MonitorNode::Impl {
     }
     for (int i = 0; i < n; ++i) {
       diagnostics.clear();
-      dds::take_all(diag_readers[static_cast<size_t>(i)], diagnostics);
-      for (const msg::AgentDiagnosticsBatch& b : diagnostics) {
+      diagnostics_writers.clear();
+      dds::take_all(diag_readers[static_cast<size_t>(i)], diagnostics, &diagnostics_writers);
+      for (std::size_t j = 0; j < diagnostics.size(); ++j) {
+        const msg::AgentDiagnosticsBatch& b = diagnostics[j];
         if (!b.steps().empty())
           log->debug("diagnostics of UAV {}: steps {}..{}", b.uav_id(), b.steps().front().step(),
                      b.steps().back().step());
         for (const msg::AgentDiagnostics& d : b.steps())
-          if (!a.on_diagnostics(i + 1, b.uav_id(), d.step(), controller_side(d)) && a.foreign_diagnostics() <= 10)
+          if (!a.on_diagnostics(i + 1, b.uav_id(), d.step(), controller_side(d), diagnostics_writers[j]) &&
+              a.foreign_diagnostics() <= 10)
             log->warn("ignored diagnostics claiming UAV {} on UAV {}'s diagnostics topic", b.uav_id(), i + 1);
       }
     }
@@ -340,6 +343,7 @@ struct MonitorNode::Impl {
   std::vector<msg::PlantTelemetryBatch> telemetry;
   std::vector<std::uint64_t> telemetry_writers;  ///< telemetry[j]'s writer (dds::writer_of)
   std::vector<msg::AgentDiagnosticsBatch> diagnostics;
+  std::vector<std::uint64_t> diagnostics_writers;  ///< diagnostics[j]'s writer
   std::vector<msg::PlantStatus> plant_statuses;
   std::vector<msg::AgentStatus> agent_statuses;
   SwarmStatus status;

@@ -22,11 +22,19 @@ std::string seconds(Seconds s) {
 
 }  // namespace
 
-StepAssembler::StepAssembler(const Params& p, Seconds now) : p_(p), last_poll_(now), progress_at_(now) {}
+StepAssembler::StepAssembler(const Params& p, Seconds now)
+    : p_(p),
+      last_poll_(now),
+      progress_at_(now),
+      diag_writer_(static_cast<size_t>(std::max(0, p.n_uavs))),
+      diag_past_(static_cast<size_t>(std::max(0, p.n_uavs)), -1) {}
 
 StepAssembler::Pending& StepAssembler::at(std::int64_t k) {
   Pending& p = pending_[k];
-  if (p.diag.empty()) p.diag.resize(static_cast<size_t>(p_.n_uavs));
+  if (p.diag.empty()) {
+    p.diag.resize(static_cast<size_t>(p_.n_uavs));
+    p.diag_writer.resize(static_cast<size_t>(p_.n_uavs));
+  }
   return p;
 }
 
@@ -40,15 +48,17 @@ void StepAssembler::on_telemetry(TelemetryStep t) {
   at(k).telemetry = std::move(t);
 }
 
-void StepAssembler::on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c) {
+void StepAssembler::on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c, std::uint64_t writer) {
   const int i = uav_id - 1;
   if (i < 0 || i >= p_.n_uavs || step < 0 || step >= p_.total_steps) return;
-  if (diag_past_.empty()) diag_past_.assign(static_cast<size_t>(p_.n_uavs), -1);
-  diag_past_[static_cast<size_t>(i)] = std::max(diag_past_[static_cast<size_t>(i)], step);
+  const auto u = static_cast<size_t>(i);
+  if (!diag_writer_[u]) diag_writer_[u] = writer;
+  if (writer == *diag_writer_[u]) diag_past_[u] = std::max(diag_past_[u], step);
   if (step < next_) return;
   Pending& p = at(step);
-  if (!p.diag[static_cast<size_t>(i)]) ++p.diag_count;
-  p.diag[static_cast<size_t>(i)] = c;
+  if (!p.diag[u]) ++p.diag_count;
+  p.diag[u] = c;
+  p.diag_writer[u] = writer;
 }
 
 void StepAssembler::on_plant(PlantPhase phase, std::int64_t step, const std::string& message, Seconds now) {
@@ -72,7 +82,7 @@ bool StepAssembler::settled(std::int64_t k, const Pending& p) const {
   if (!p.telemetry) return false;
   for (int i = 0; i < p_.n_uavs; ++i) {
     const auto u = static_cast<size_t>(i);
-    if (!p.diag[u] && !p.telemetry->agent_lost[u] && (diag_past_.empty() || diag_past_[u] <= k)) return false;
+    if (!p.diag[u] && !p.telemetry->agent_lost[u] && diag_past_[u] <= k) return false;
   }
   return true;  // each missing one's writer has sent a later step: in order per writer, it never comes
 }
@@ -84,11 +94,24 @@ bool StepAssembler::plant_ended() const {
 void StepAssembler::take(std::map<std::int64_t, Pending>::iterator it, bool partial, Result& r) {
   Step s;
   s.telemetry = std::move(*it->second.telemetry);
-  if (plant_writer_ != s.telemetry.writer) {  // e.g. a restarted plant, given up to once stuck
+  // A step recorded from another writer than the one followed (a restarted plant or agent, whose first
+  // steps were waited for until stuck): that writer is followed from now on, with what it has sent.
+  if (plant_writer_ != s.telemetry.writer) {
     plant_writer_ = s.telemetry.writer;
     telemetry_past_ = s.telemetry.step;
+    for (const auto& [k, q] : pending_)
+      if (q.telemetry && q.telemetry->writer == *plant_writer_) telemetry_past_ = std::max(telemetry_past_, k);
   }
   s.diag = std::move(it->second.diag);
+  for (size_t u = 0; u < s.diag.size(); ++u) {
+    const std::uint64_t w = it->second.diag_writer[u];
+    if (s.diag[u] && diag_writer_[u] != w) {
+      diag_writer_[u] = w;
+      diag_past_[u] = next_;
+      for (const auto& [k, q] : pending_)
+        if (u < q.diag.size() && q.diag[u] && q.diag_writer[u] == w) diag_past_[u] = std::max(diag_past_[u], k);
+    }
+  }
   s.partial = partial;
   if (partial) {
     ++partial_steps_;

@@ -15,8 +15,9 @@
 //                - steps without telemetry before a later step's telemetry are a gap (a monitor paused past
 //                  the participant lease: the writers drop it, match it again, and being VOLATILE never
 //                  resend what it missed).  Only the telemetry of the writer of the last recorded step (the
-//                  first writer, before any) counts: a second writer on the topic (a forged or stray sample
-//                  of a later step, without DDS Security) must not make the plant's steps a gap.
+//                  first writer, before any) counts, and the same per agent for its diagnostics: a second
+//                  writer on a topic (a forged or stray sample of a later step, without DDS Security) must
+//                  not make the plant's steps a gap, or an agent's diagnostics given up.
 //   give up    stuck (no step recorded for step_timeout, or the plant has ended), while a later step's
 //              telemetry is here, a step whose telemetry is here is recorded without the diagnostics
 //              still missing (of agents whose writers have sent nothing later).
@@ -92,16 +93,17 @@ class StepAssembler {
   StepAssembler(const Params& p, Seconds now);
 
   void on_telemetry(TelemetryStep t);
-  void on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c);
+  /// `writer`: who wrote it (the node: a hash of the writer's GUID; see plant_writer_).
+  void on_diagnostics(int uav_id, std::int64_t step, const ControllerSide& c, std::uint64_t writer = 0);
   /// The same, from UAV `topic_uav`'s diagnostics topic, which only that UAV's agent may write (DDS
   /// Security): diagnostics claiming another UAV are a buggy or hostile writer's, ignored and counted in
   /// foreign_diagnostics().  False when ignored.
-  bool on_diagnostics(int topic_uav, int uav_id, std::int64_t step, const ControllerSide& c) {
+  bool on_diagnostics(int topic_uav, int uav_id, std::int64_t step, const ControllerSide& c, std::uint64_t writer = 0) {
     if (topic_uav != uav_id) {
       ++foreign_;
       return false;
     }
-    on_diagnostics(uav_id, step, c);
+    on_diagnostics(uav_id, step, c, writer);
     return true;
   }
   std::uint64_t foreign_diagnostics() const { return foreign_; }
@@ -129,6 +131,7 @@ class StepAssembler {
   struct Pending {
     std::optional<TelemetryStep> telemetry;
     std::vector<std::optional<ControllerSide>> diag;
+    std::vector<std::uint64_t> diag_writer;  ///< per UAV: who wrote diag[i]
     int diag_count = 0;
   };
   enum class Stage { kRecording, kFinalWait, kEnded };
@@ -156,7 +159,11 @@ class StepAssembler {
   std::map<int, AgentPhase> agents_;
   std::int64_t telemetry_past_ = -1;    ///< the latest step whose telemetry came from plant_writer_
   std::optional<std::uint64_t> plant_writer_;  ///< the writer of the last recorded step's telemetry
-  std::vector<std::int64_t> diag_past_;  ///< per UAV: the latest step whose diagnostics came
+  /// Per UAV: the writer of its diagnostics in the last recorded step (the first writer, before any), and
+  /// the latest step whose diagnostics came from it.  As for the telemetry, a second writer on the topic
+  /// must not make the agent's own diagnostics be given up.
+  std::vector<std::optional<std::uint64_t>> diag_writer_;
+  std::vector<std::int64_t> diag_past_;
 };
 
 }  // namespace hfc::monitor

@@ -194,6 +194,34 @@ TEST_F(StepAssemblerTest, ASecondTelemetryWritersLaterStepMakesNoGap) {
   EXPECT_EQ(r.gaps, (std::vector<std::pair<std::int64_t, std::int64_t>>{{3, 4}}));
 }
 
+TEST_F(StepAssemblerTest, ASecondDiagnosticsWritersLaterStepGivesUpNothing) {
+  // UAV 2's agent (writer 0, as every writer of whole()) is behind; another writer on UAV 2's topic (2)
+  // sends step 5: step 1 still waits for UAV 2's own diagnostics, which then come.
+  whole(0);
+  a.on_telemetry(telemetry(1));
+  a.on_diagnostics(1, 1, diag(1, 1));
+  a.on_diagnostics(3, 1, diag(1, 3));
+  a.on_diagnostics(2, 2, 5, diag(5, 2), 2);
+  EXPECT_EQ(advance(now + 1.0), (std::vector<std::int64_t>{0}));
+  a.on_diagnostics(2, 1, diag(1, 2));
+  StepAssembler::Result r = a.poll(now + 1.0);
+  ASSERT_EQ(r.steps.size(), 1u);
+  EXPECT_FALSE(r.steps[0].partial);
+  EXPECT_DOUBLE_EQ(r.steps[0].diag[1]->thrust, 201.0);
+  // Once a step is recorded with the second writer's diagnostics (a restarted agent's), it is followed:
+  // its later steps show what it has passed.
+  a.on_telemetry(telemetry(2));
+  for (int i = 1; i <= kN; ++i) a.on_diagnostics(i, 2, diag(2, i), i == 2 ? 2 : 0);
+  a.on_telemetry(telemetry(3));
+  a.on_diagnostics(1, 3, diag(3, 1));
+  a.on_diagnostics(3, 3, diag(3, 3));
+  a.on_diagnostics(2, 4, diag(4, 2), 2);
+  r = a.poll(now + 1.0);
+  ASSERT_EQ(r.steps.size(), 2u);
+  EXPECT_FALSE(r.steps[0].partial);
+  EXPECT_TRUE(r.steps[1].partial);
+}
+
 TEST_F(StepAssemblerTest, NothingIsGivenUpWhileNoLaterTelemetryHasCome) {
   whole(0);
   a.on_telemetry(telemetry(1));  // diagnostics of step 1 late, nothing later yet
