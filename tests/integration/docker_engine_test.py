@@ -70,8 +70,21 @@ RESTART = ("extends: ../paper_long.yaml\nname: compose-restart\nsimulation: {dur
            "dds: {step_timeout: 2.0}\n" % RESTART_S)
 
 
+# An engine query (docker logs, inspect, ps, exec) answers in well under a second.  A container whose
+# containerd shim has died can still be listed as running, and `docker logs` of it then never returns (seen
+# once, 2026-12-24): such a query fails the case after QUERY_S instead of hanging it.
+QUERY_S = 60
+
+
 def run(*cmd, timeout=900, check_rc=True, env=None):
-    p = subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout, env=env)
+    """Runs a command; a non-zero exit (with check_rc) or a command still running after `timeout` s is a Fail
+    that names the command."""
+    try:
+        p = subprocess.run(list(cmd), capture_output=True, text=True, timeout=timeout, env=env)
+    except subprocess.TimeoutExpired as e:
+        out = (e.stdout or b"")[-2000:] if isinstance(e.stdout, bytes) else (e.stdout or "")[-2000:]
+        raise Fail("%s did not finish within %.0f s (the engine may have lost a container's process); its "
+                   "output so far:\n%s" % (" ".join(cmd), timeout, out))
     if check_rc and p.returncode != 0:
         raise Fail("%s failed (%d):\n%s%s" % (" ".join(cmd), p.returncode, p.stdout[-2000:], p.stderr[-3000:]))
     return p
@@ -110,20 +123,44 @@ class Swarm:
         if exc[0] is not None:
             print("--- monitor log ---\n" + self.logs("monitor")[-3000:])
             print("--- plant log ---\n" + self.logs("plant")[-2000:])
-        self.compose("down", "--volumes", "--remove-orphans", "--timeout", "5", check_rc=False)
+        try:
+            self.compose("down", "--volumes", "--remove-orphans", "--timeout", "5", check_rc=False)
+        except Fail as e:
+            if exc[0] is None:
+                raise
+            print("--- compose down failed too: %s" % e)  # the case's own failure is the one reported
+            return False
         label = "label=com.docker.compose.project=" + self.project
-        left = [run("docker", kind, "ls", "-q", "--filter", label).stdout.split() for kind in ("network", "volume")]
-        left.append(run("docker", "ps", "-aq", "--filter", label).stdout.split())
+        left = [run("docker", kind, "ls", "-q", "--filter", label, timeout=QUERY_S).stdout.split()
+                for kind in ("network", "volume")]
+        left.append(run("docker", "ps", "-aq", "--filter", label, timeout=QUERY_S).stdout.split())
         if any(left) and exc[0] is None:
             raise Fail("compose down left networks %s, volumes %s, containers %s" % tuple(left))
 
     def logs(self, service):
-        return run("docker", "logs", self.container(service), check_rc=False).stdout + \
-            run("docker", "logs", self.container(service), check_rc=False).stderr
+        """The container's stdout then stderr; a note instead where the engine does not answer (the failure
+        being reported is more use than a second one about its logs)."""
+        try:
+            p = run("docker", "logs", self.container(service), check_rc=False, timeout=QUERY_S)
+        except Fail as e:
+            return "(no logs: %s)" % e
+        return p.stdout + p.stderr
 
     def state(self, service, field):
         fmt = " ".join("{{%s}}" % f for f in field.split())
-        return run("docker", "inspect", "-f", fmt, self.container(service), check_rc=False).stdout.strip()
+        return run("docker", "inspect", "-f", fmt, self.container(service), check_rc=False,
+                   timeout=QUERY_S).stdout.strip()
+
+    def check_alive(self, service):
+        """A container the engine lists as running must have its process: the engine runs as root here, so
+        the container's init is a process of this host (.State.Pid), in /proc."""
+        fields = self.state(service, ".State.Status .State.Pid").split()
+        if len(fields) != 2:  # no such container (yet): the other checks say so
+            return
+        status, pid = fields
+        if status == "running" and not os.path.exists("/proc/%s" % pid):
+            raise Fail("the engine lists %s as running, but its process %s is gone (its containerd shim may "
+                       "have died; dockerd's log says why)" % (self.container(service), pid))
 
     def wait_monitor(self, timeout, watch=None):
         """Polls until the monitor's container exits; records each node's health seen meanwhile."""
@@ -131,6 +168,7 @@ class Swarm:
         end = time.time() + timeout
         while time.time() < end:
             for s in self.nodes:
+                self.check_alive(s)
                 # Only while it runs: the engine marks a container unhealthy once it has exited.
                 status, health = self.state(s, ".State.Status .State.Health.Status").split()
                 if status == "running":
@@ -146,7 +184,8 @@ class Swarm:
 
     def inspect_json(self, service, field):
         """A field of `docker inspect` of the service's container, as JSON (None if there is no such container)."""
-        out = run("docker", "inspect", "-f", "{{json %s}}" % field, self.container(service), check_rc=False).stdout.strip()
+        out = run("docker", "inspect", "-f", "{{json %s}}" % field, self.container(service), check_rc=False,
+                  timeout=QUERY_S).stdout.strip()
         return json.loads(out) if out else None
 
     def health_log(self, service):
@@ -159,7 +198,7 @@ class Swarm:
 
     def udp_drops(self, service):
         """RcvbufErrors of the container's network namespace (/proc/net/snmp), or None once it has exited."""
-        p = run("docker", "exec", self.container(service), "cat", "/proc/net/snmp", check_rc=False)
+        p = run("docker", "exec", self.container(service), "cat", "/proc/net/snmp", check_rc=False, timeout=QUERY_S)
         lines = [l.split() for l in p.stdout.splitlines() if l.startswith("Udp:")]
         if len(lines) < 2:
             return None
