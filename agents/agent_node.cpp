@@ -13,6 +13,7 @@
 #include "agents/agent_lockstep.hpp"
 #include "agents/agent_messages.hpp"
 #include "common/exit_code.hpp"
+#include "common/owned_mutex.hpp"
 #include "common/poll_latch.hpp"
 #include "app/heartbeat.hpp"
 #include "common/dds/eigen_array.hpp"
@@ -79,7 +80,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
     // one process deadlocked so after the first step).  When `mutex` is busy, the main thread is woken
     // and takes the samples itself, as it does on every pass.
     listener.data = [this](fdds::DataReader* r) {
-      std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
+      std::unique_lock<OwnedMutex> lock(mutex, std::try_to_lock);
       if (!lock.owns_lock()) {
         waker.wake();
         return;
@@ -151,7 +152,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   /// can block until the monitor acknowledges, which the listener thread may have to process).
   void flush_diagnostics(bool force) {
     {
-      std::lock_guard<std::mutex> lock(mutex);
+      std::lock_guard<OwnedMutex> lock(mutex);
       if (!force && !diag_batch.due(dds::monotonic_now())) return;
       if (!take_diagnostics(outgoing)) return;
     }
@@ -232,7 +233,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       AgentLockstep::Result r;
       Seconds wake_at = 0.0;
       {
-        std::lock_guard<std::mutex> lock(mutex);
+        std::lock_guard<OwnedMutex> lock(mutex);
         const Seconds now = dds::monotonic_now();
         feed(in, now);
         if (matched && machine->phase() == AgentPhase::kStarting) machine->on_matching(*matched);
@@ -289,7 +290,10 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
 
   dds::Waker waker;
   dds::ForwardingListener listener;
-  std::mutex mutex;  // guards the machine, its result and the diagnostics batch (listener and main thread)
+  // Guards the machine, its result and the diagnostics batch (listener and main thread).  An OwnedMutex:
+  // with intra-process delivery, this agent's own error write can come back to its listener in the
+  // thread that holds it, whose try_lock must then fail (see common/owned_mutex.hpp).
+  OwnedMutex mutex;
   PollLatch<AgentLockstep::Result> latch;  // under mutex
   std::atomic<bool> starting{true};  // the machine still waits for discovery
   struct EdgeFlags {  // written by the listener

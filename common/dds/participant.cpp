@@ -201,13 +201,17 @@ void load_profiles(const DdsConfig& cfg) {
       }
     if (factory()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK)
       error = file + " (" + source + "): Fast DDS cannot load this XML profiles file";
-    // No intra-process delivery, whatever a profiles file says: it runs a reader's listener in the
-    // writer's thread, and an agent writes under its own mutex, so in an agent container (hfc_agent
-    // --uavs) a cycle of the graph within one process re-entered that mutex and deadlocked (the paper's
-    // ring in one process: 143 steps/s, 15,841 repairs in 3 s).  Participants of one process talk over
-    // the transport, as those of different processes do (docs/dds.md).
+    // Intra-process delivery of user data, whatever a profiles file says (docs/dds.md): in an agent
+    // container (hfc_agent --uavs) a write runs the readers' listeners of the process's other participants
+    // in the writer's thread.  That is safe because every agent writes its error and command under its
+    // own mutex and its listener only try-locks that mutex (an OwnedMutex: the writer's own listener,
+    // reached again through a cycle of the graph, fails its try_lock too), and pays: the 100-UAV circle
+    // in containers of 25 on UDP ran at 246-263 steps/s against 7-8 over the socket, SHM was unchanged
+    // (409-439 against 412-417; docs/benchmarks.md).  Discovery still goes over the transport.  With DDS
+    // Security it stays off: the secure runs are measured and tested with every sample on the wire.
     eprosima::fastrtps::LibrarySettingsAttributes library;
-    library.intraprocess_delivery = eprosima::fastrtps::INTRAPROCESS_OFF;
+    library.intraprocess_delivery = security_dir(cfg).empty() ? eprosima::fastrtps::INTRAPROCESS_USER_DATA_ONLY
+                                                              : eprosima::fastrtps::INTRAPROCESS_OFF;
     eprosima::fastrtps::xmlparser::XMLProfileManager::library_settings(library);
   });
   if (!error.empty()) throw std::runtime_error(error);
