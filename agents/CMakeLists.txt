@@ -23,9 +23,10 @@ if(HFC_BUILD_DDS)
   # The agent's samples in the IDL types and back (no DDS entity).
   add_library(hfc_agent_messages agent_messages.cpp)
   target_link_libraries(hfc_agent_messages PUBLIC hfc_agent_lockstep hfc_idl PRIVATE hfc_warnings)
-  add_library(hfc_agent_node agent_node.cpp)
-  target_link_libraries(hfc_agent_node PUBLIC hfc_scenario spdlog::spdlog
-                        PRIVATE hfc_agent_lockstep hfc_agent_messages hfc_dds hfc_heartbeat hfc_warnings)
+  add_library(hfc_agent_node agent_node.cpp lockstep_batch_link.cpp)
+  # lockstep_batch_link.hpp, which the container's main uses, names the lockstep and IDL types.
+  target_link_libraries(hfc_agent_node PUBLIC hfc_scenario spdlog::spdlog hfc_agent_lockstep hfc_dds hfc_idl
+                        PRIVATE hfc_agent_messages hfc_heartbeat hfc_warnings)
   add_executable(hfc_agent main.cpp)
   target_link_libraries(hfc_agent PRIVATE hfc_agent_node hfc_app hfc_warnings)
   hfc_program(hfc_agent)

@@ -12,6 +12,7 @@
 
 #include "agents/agent_lockstep.hpp"
 #include "agents/agent_messages.hpp"
+#include "agents/lockstep_batch_link.hpp"
 #include "common/exit_code.hpp"
 #include "common/owned_mutex.hpp"
 #include "common/poll_latch.hpp"
@@ -38,7 +39,7 @@ constexpr Seconds kDiagnosticsMaxAge = 0.05;  ///< diagnostics batches: a live c
 }  // namespace
 
 /// The DDS side of one agent: readers feed AgentLockstep, its decisions become samples.
-struct AgentNode::Impl : public AgentLockstep::Outputs {
+struct AgentNode::Impl : public AgentLockstep::Outputs, public LockstepBatchLink::Sink {
   Impl(const Scenario& scenario, const Options& options, std::shared_ptr<spdlog::logger> logger)
       : s(scenario),
         opt(options),
@@ -51,8 +52,13 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
         edge_flags(neighbours.size()),
         diag_batch(RecordBatch::steps_for(sizeof(msg::AgentDiagnostics)), kDiagnosticsMaxAge) {
     using namespace hfc::msg;
-    state_reader = participant.reader<UavStatePubSubType>(dds::state_topic(opt.uav_id), dds::kLockstepProfile);
-    command_writer = participant.writer<MotorCommandPubSubType>(dds::command_topic(opt.uav_id), dds::kLockstepProfile);
+    if (dds::batched_lockstep(scenario.dds)) {
+      link = opt.batch_link ? opt.batch_link : &own_link.emplace(participant, logger_);
+    } else {
+      state_reader = participant.reader<UavStatePubSubType>(dds::state_topic(opt.uav_id), dds::kLockstepProfile);
+      command_writer =
+          participant.writer<MotorCommandPubSubType>(dds::command_topic(opt.uav_id), dds::kLockstepProfile);
+    }
     error_writer = participant.writer<VirtualErrorPubSubType>(dds::virtual_error_topic(opt.uav_id), dds::kErrorProfile);
     if (opt.expect_monitor)
       diag_writer = participant.writer<AgentDiagnosticsBatchPubSubType>(dds::diagnostics_topic(options.uav_id), dds::kRecordProfile);
@@ -90,6 +96,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       take(r, in);
       feed(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
+      lock.unlock();
+      if (link) link->flush();  // left to the dispatch when this runs inside one (intra-process delivery)
     };
     listener.matched = [this](fdds::DataReader* r, bool matched) {
       const int j = edge_of(r);
@@ -99,10 +107,13 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       waker.wake();  // the main thread files it (this callback must not take `mutex`: see above)
     };
     dds::listen(all_readers(), &listener);
+    if (link) link->attach(opt.uav_id, this);
   }
 
   ~Impl() override {
+    if (link) link->detach(opt.uav_id);  // a dispatch to this agent in progress finishes first
     dds::stop_listening(all_readers());
+    own_link.reset();  // its endpoints go before the participant
     if (own) {
       own->close();
       return;
@@ -114,9 +125,28 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
 
   std::vector<fdds::DataReader*> all_readers() {
     std::vector<fdds::DataReader*> r = error_readers;
-    r.push_back(state_reader);
+    if (state_reader) r.push_back(state_reader);
     r.push_back(plant_status_reader);
     return r;
+  }
+
+  // ---- LockstepBatchLink::Sink (dds.batched_lockstep) ----
+  /// This agent's states of a batch, in the link's listener thread: applied at once when `mutex` is
+  /// free, else handed to the main thread (the listener never waits for `mutex`).
+  void on_states(std::vector<StateSample>&& states) override {
+    std::unique_lock<OwnedMutex> lock(mutex, std::try_to_lock);
+    if (!lock.owns_lock()) {
+      {
+        std::lock_guard<std::mutex> in(inbox_mutex);
+        inbox.insert(inbox.end(), states.begin(), states.end());
+      }
+      waker.wake();
+      return;
+    }
+    AgentDrain in;
+    in.states = std::move(states);
+    feed(in, dds::monotonic_now());
+    step_machine(dds::monotonic_now());
   }
 
   int edge_of(const fdds::DataReader* reader) const { return dds::index_of(error_readers, reader); }
@@ -125,7 +155,10 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   void command(std::int64_t k, const UavController::Output& out, bool repeat) override {
     command_sample.step(k);
     dds::put<4>(command_sample.motor_forces(), out.motor_forces);
-    dds::write(command_writer, command_sample, *logger_);
+    if (link)
+      link->put(command_sample);  // written with the batch when this pass or the link's dispatch ends
+    else
+      dds::write(command_writer, command_sample, *logger_);
     if (!diag_writer || repeat) return;
     diag.steps().push_back(diagnostics_msg(k, out));
     diag_batch.added(dds::monotonic_now());
@@ -182,8 +215,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
 
   AgentMatching matching() const {
     AgentMatching m;
-    m.plant_state = matched_count(state_reader) >= 1;
-    m.plant_commands = matched_count(command_writer) >= 1;
+    m.plant_state = link ? link->state_matched() : matched_count(state_reader) >= 1;
+    m.plant_commands = link ? link->command_matched() : matched_count(command_writer) >= 1;
     m.error_readers = matched_count(error_writer);
     for (fdds::DataReader* r : error_readers) m.in_edges.push_back(matched_count(r) >= 1);
     m.monitor = diag_writer && matched_count(diag_writer) >= 1;
@@ -226,6 +259,11 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
       // The safety net for a notification DDS never delivered, and the timers.
       AgentDrain in;
       for (fdds::DataReader* r : all_readers()) take(r, in);
+      if (link) {
+        std::lock_guard<std::mutex> lock(inbox_mutex);
+        in.states.insert(in.states.end(), inbox.begin(), inbox.end());
+        inbox.clear();
+      }
       // Discovery is asked before `mutex` is taken: the status calls take the readers' mutexes, which a
       // listener holds while it waits for `mutex`.
       std::optional<AgentMatching> matched;
@@ -253,6 +291,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
           }
         }
       }
+      if (link) link->flush();
       flush_diagnostics(r.outcome != AgentLockstep::Outcome::kContinue);
       if (r.outcome == AgentLockstep::Outcome::kRebuild) return AgentNode::kRebuild;
       if (r.outcome == AgentLockstep::Outcome::kExit) return finish(r.exit_code);
@@ -280,6 +319,10 @@ struct AgentNode::Impl : public AgentLockstep::Outputs {
   std::vector<InNeighbour> neighbours;
   std::optional<AgentLockstep> machine;
 
+  std::optional<LockstepBatchLink> own_link;  // dds.batched_lockstep on a participant of its own
+  LockstepBatchLink* link = nullptr;          // dds.batched_lockstep: the states and commands go by it
+  std::mutex inbox_mutex;
+  std::vector<StateSample> inbox;  // states the link's listener found `mutex` busy for
   fdds::DataReader* state_reader = nullptr;
   fdds::DataReader* plant_status_reader = nullptr;
   std::vector<fdds::DataReader*> error_readers;

@@ -20,6 +20,8 @@ class Participant;
 
 namespace hfc::agents {
 
+class LockstepBatchLink;
+
 class AgentNode {
  public:
   struct Options {
@@ -32,6 +34,9 @@ class AgentNode {
     /// Set by the container when one of its agents was cut off: run() then ends with kRebuild, so that
     /// the shared participant can be rebuilt.  Null: never.
     const std::atomic<bool>* rebuild_all = nullptr;
+    /// dds.batched_lockstep: the shared participant's link (agents/lockstep_batch_link.hpp), which
+    /// carries this agent's states and commands; null: a link of its own (on its own participant).
+    LockstepBatchLink* batch_link = nullptr;
   };
 
   /// Creates every DDS entity; throws std::runtime_error naming what failed.

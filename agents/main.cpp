@@ -23,6 +23,7 @@
 #include "agents/rebuild_policy.hpp"
 #include "app/process_main.hpp"
 #include "app/realtime_scheduling.hpp"
+#include "agents/lockstep_batch_link.hpp"
 #include "common/dds/participant.hpp"
 #include "common/uav_list.hpp"
 
@@ -88,6 +89,9 @@ std::vector<int> fly_shared(const hfc::Scenario& scenario, const std::vector<int
     std::atomic<std::uint64_t> steps{0};
     try {
       hfc::dds::Participant participant(scenario.dds, scenario.size(), name);
+      // dds.batched_lockstep: one state and one command stream for the participant's agents.
+      std::optional<hfc::agents::LockstepBatchLink> link;
+      if (hfc::dds::batched_lockstep(scenario.dds)) link.emplace(participant, log);
       std::vector<std::thread> threads;
       for (std::size_t i = 0; i < ids.size(); ++i) {
         if (codes[i] != kFlying) continue;
@@ -95,6 +99,7 @@ std::vector<int> fly_shared(const hfc::Scenario& scenario, const std::vector<int
         o.uav_id = ids[i];
         o.rebuilt = rebuilt;
         o.shared = &participant;
+        o.batch_link = link ? &*link : nullptr;
         o.rebuild_all = &rebuild_all;
         threads.emplace_back([&, o, i] {
           int code = hfc::app::kFailure;

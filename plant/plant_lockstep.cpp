@@ -127,6 +127,22 @@ void PlantLockstep::on_drain(const PlantDrain& d, Seconds now) {
   for (const PlantDrain::Command& c : d.commands) on_command(c.topic_uav, c.uav_id, c.step, c.forces, c.who, now);
 }
 
+void PlantLockstep::on_matching(const PlantMatching& m) {
+  matching_ = m;
+  if (!m.batched) return;
+  std::vector<ParticipantId> agents;  // the distinct participants of the agents heard of
+  for (const std::optional<ParticipantId>& o : owner_)
+    if (o && std::find(agents.begin(), agents.end(), *o) == agents.end()) agents.push_back(*o);
+  const int need = static_cast<int>(agents.size());
+  matching_.state_reader.assign(static_cast<size_t>(n_), false);
+  matching_.command_writers = 0;
+  for (int i = 0; i < n_; ++i) {
+    const bool heard = owner_[static_cast<size_t>(i)].has_value();
+    matching_.state_reader[static_cast<size_t>(i)] = heard && m.state_batch_readers >= need;
+    if (heard && m.command_batch_writers >= need) ++matching_.command_writers;
+  }
+}
+
 // ---- helpers -------------------------------------------------------------------------------------
 
 int PlantLockstep::awaited() const {

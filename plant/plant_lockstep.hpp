@@ -106,6 +106,13 @@ struct PlantMatching {
   std::vector<bool> state_reader;  ///< per UAV: its state topic has a reader
   int command_writers = 0;         ///< command topics with a writer
   bool monitor = true;             ///< a monitor reads the telemetry (or none is expected)
+  /// dds.batched_lockstep: one state topic and one command topic for all UAVs, so matching counts
+  /// endpoints, not UAVs.  UAV i's links count as matched once the state batch has at least as many
+  /// readers, and the command batch as many writers, as the UAVs' agents have distinct participants
+  /// (their statuses' writers).  state_reader and command_writers are then derived from these.
+  bool batched = false;
+  int state_batch_readers = 0;
+  int command_batch_writers = 0;
 };
 
 class PlantLockstep {
@@ -141,7 +148,7 @@ class PlantLockstep {
   /// A command taken from UAV `topic_uav`'s command topic (1-based).
   void on_command(int topic_uav, int uav_id, std::int64_t step, const Vec4& forces, const ParticipantId& who,
                   Seconds now);
-  void on_matching(const PlantMatching& m) { matching_ = m; }
+  void on_matching(const PlantMatching& m);
   /// One drain: the agents' statuses first, then the commands (a restarted agent's status and first
   /// command often come in the same drain, and the command is its owner's only once the status has
   /// claimed the UAV; else it would count as an impostor).

@@ -56,12 +56,20 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         opt(options),
         logger_(std::move(logger)),
         n(scenario.size()),
+        batched(dds::batched_lockstep(scenario.dds)),
         participant(scenario.dds, scenario.size(), "plant"),
         telemetry_batch(RecordBatch::steps_for(static_cast<size_t>(n) * sizeof(msg::UavTruth) + 32), kTelemetryMaxAge) {
     using namespace hfc::msg;
-    for (int i = 0; i < n; ++i) {
-      state_writers.push_back(participant.writer<UavStatePubSubType>(dds::state_topic(i + 1), dds::kLockstepProfile));
-      command_readers.push_back(participant.reader<MotorCommandPubSubType>(dds::command_topic(i + 1), dds::kLockstepProfile));
+    if (batched) {
+      state_batch_writer = participant.writer<UavStateBatchPubSubType>(dds::kStateBatchTopic, dds::kLockstepBatchProfile);
+      command_batch_reader =
+          participant.reader<MotorCommandBatchPubSubType>(dds::kCommandBatchTopic, dds::kLockstepBatchProfile);
+    } else {
+      for (int i = 0; i < n; ++i) {
+        state_writers.push_back(participant.writer<UavStatePubSubType>(dds::state_topic(i + 1), dds::kLockstepProfile));
+        command_readers.push_back(
+            participant.reader<MotorCommandPubSubType>(dds::command_topic(i + 1), dds::kLockstepProfile));
+      }
     }
     if (opt.expect_monitor)
       telemetry_writer = participant.writer<PlantTelemetryBatchPubSubType>(dds::kTelemetryTopic, dds::kRecordProfile);
@@ -80,6 +88,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
       std::lock_guard<std::mutex> lock(mutex);
       machine->on_drain(in, dds::monotonic_now());
       step_machine(dds::monotonic_now());
+      flush_states();
     };
     dds::listen(all_readers(), &listener);
   }
@@ -91,6 +100,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
 
   std::vector<fdds::DataReader*> all_readers() {
     std::vector<fdds::DataReader*> r = command_readers;
+    if (command_batch_reader) r.push_back(command_batch_reader);
     r.insert(r.end(), agent_status_readers.begin(), agent_status_readers.end());
     return r;
   }
@@ -104,6 +114,13 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     if (i >= 0) {
       for (msg::MotorCommand m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) in.commands.push_back({i + 1, m.uav_id(), m.step(), dds::get<4>(m.motor_forces()), id_of(info)});
+    } else if (r == command_batch_reader) {
+      // One topic for every UAV: each command is checked as if on its own UAV's topic, and the owner
+      // rule (its writer is the participant of that UAV's agent) still applies.
+      for (msg::MotorCommandBatch b; r->take_next_sample(&b, &info) == ReturnCode_t::RETCODE_OK;)
+        if (info.valid_data)
+          for (const msg::MotorCommand& m : b.commands())
+            in.commands.push_back({m.uav_id(), m.uav_id(), m.step(), dds::get<4>(m.motor_forces()), id_of(info)});
     } else if (const int j = dds::index_of(agent_status_readers, r); j >= 0) {
       for (msg::AgentStatus m; r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK;)
         if (info.valid_data) in.statuses.push_back({j + 1, m.uav_id(), id_of(info), dds::from_msg(m.phase()), m.pid()});
@@ -126,7 +143,18 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
     state_sample.agent_lost(st.agent_lost);
     dds::put<6>(state_sample.x(), st.state.x);
     dds::put<6>(state_sample.v(), st.state.v);
-    dds::write(state_writers[static_cast<size_t>(st.uav_id - 1)], state_sample, *logger_);
+    if (batched)
+      state_batch.states().push_back(state_sample);  // sent by flush_states() once the machine returns
+    else
+      dds::write(state_writers[static_cast<size_t>(st.uav_id - 1)], state_sample, *logger_);
+  }
+
+  /// dds.batched_lockstep (under `mutex`, after each call into the machine): the states it published in
+  /// that call, as one sample.
+  void flush_states() {
+    if (!batched || state_batch.states().empty()) return;
+    dds::write(state_batch_writer, state_batch, *logger_);
+    state_batch.states().clear();
   }
 
   void telemetry(const TelemetryOut& t) override {
@@ -222,6 +250,11 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         PlantMatching m;
         for (fdds::DataWriter* w : state_writers) m.state_reader.push_back(matched(w) >= 1);
         for (fdds::DataReader* c : command_readers) m.command_writers += matched(c) >= 1 ? 1 : 0;
+        if (batched) {
+          m.batched = true;
+          m.state_batch_readers = matched(state_batch_writer);
+          m.command_batch_writers = matched(command_batch_reader);
+        }
         m.monitor = !telemetry_writer || matched(telemetry_writer) >= 1;
         matching = m;
       }
@@ -234,6 +267,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         machine->on_drain(in, now);
         if (matching && machine->phase() == PlantPhase::kWaiting) machine->on_matching(*matching);
         step_machine(now);
+        flush_states();
         r = latch.result();
         phase = machine->phase();
         waiting.store(machine->phase() == PlantPhase::kWaiting, std::memory_order_release);
@@ -282,11 +316,14 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   Options opt;
   std::shared_ptr<spdlog::logger> logger_;
   int n;
+  bool batched;
   dds::Participant participant;
   std::optional<PlantLockstep> machine;
 
-  std::vector<fdds::DataWriter*> state_writers;
+  std::vector<fdds::DataWriter*> state_writers;  // per UAV, or none (batched)
   std::vector<fdds::DataReader*> command_readers;
+  fdds::DataWriter* state_batch_writer = nullptr;  // dds.batched_lockstep
+  fdds::DataReader* command_batch_reader = nullptr;
   fdds::DataWriter* telemetry_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
   std::vector<fdds::DataReader*> agent_status_readers;  // per UAV
@@ -300,6 +337,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
   std::uint64_t flushes = 0;
 
   msg::UavState state_sample;
+  msg::UavStateBatch state_batch;  // dds.batched_lockstep: the states of the machine's current call
   msg::PlantTelemetryBatch batch, outgoing;
   RecordBatch telemetry_batch;
 };

@@ -475,6 +475,8 @@ Scenario parse_tree(const std::string& yaml_text, const std::string& source, con
     d.read("security", s.dds.security);
     if (!s.dds.security.empty() && s.dds.transport != "udp")
       d.report("security", std::string(kSecurityNeedsUdp));
+    d.read("batched_lockstep", s.dds.batched_lockstep);
+    if (s.dds.batched_lockstep && !s.dds.security.empty()) d.report("batched_lockstep", std::string(kBatchedNeedsNoSecurity));
     if (!s.dds.security.empty() && std::filesystem::path(s.dds.security).is_relative())
       s.dds.security = (std::filesystem::path(source).parent_path() / s.dds.security).lexically_normal().string();
     if (!s.dds.discovery_server.empty()) {

@@ -36,7 +36,16 @@ struct DdsConfig {
   /// DIR/<participant>/{cert.pem,key.pem,permissions.p7s}.  Empty: no security.  Env HFC_DDS_SECURITY
   /// overrides.  A participant whose credentials are missing or refused does not start.
   std::string security;
+  /// The state and command streams batched (idl/hfc.idl): one sample per step carries every UAV's state,
+  /// and one per agent process and round its agents' commands, instead of one per UAV.  For agent
+  /// containers (hfc_launch --agents-per-process); not with DDS Security, whose grants are per UAV topic.
+  bool batched_lockstep = false;
 };
+
+/// Why dds.batched_lockstep refuses DDS Security.
+inline constexpr const char* kBatchedNeedsNoSecurity =
+    "cannot be used with DDS Security: the security grants are per UAV topic, and a batch carries several "
+    "UAVs' states or commands on one topic (docs/security.md)";
 
 /// Why dds.security refuses transport shm (docs/security.md).
 inline constexpr const char* kSecurityNeedsUdp =

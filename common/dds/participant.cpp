@@ -223,6 +223,13 @@ std::string bound_address(const DdsConfig& cfg) { return env_or("HFC_DDS_ADDRESS
 
 std::string security_dir(const DdsConfig& cfg) { return hfc::security_dir(std::getenv(kSecurityEnv), cfg.security); }
 
+bool batched_lockstep(const DdsConfig& cfg) {
+  if (cfg.batched_lockstep && !security_dir(cfg).empty())
+    throw std::runtime_error(std::string("dds.batched_lockstep ") + kBatchedNeedsNoSecurity + "; " + kSecurityEnv +
+                             " names credentials");
+  return cfg.batched_lockstep;
+}
+
 bool interface_up(const DdsConfig& cfg) {
   if (cfg.transport != "udp") return true;
   const std::string address = bound_address(cfg);

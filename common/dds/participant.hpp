@@ -44,6 +44,10 @@ std::string bound_address(const DdsConfig& cfg);
 /// DDS Security's credentials directory: env HFC_DDS_SECURITY, else dds.security; empty: no security.
 std::string security_dir(const DdsConfig& cfg);
 
+/// dds.batched_lockstep; throws std::runtime_error when it is set and security_dir(cfg) is not empty
+/// (the loader refuses dds.security with it; this catches HFC_DDS_SECURITY).
+bool batched_lockstep(const DdsConfig& cfg);
+
 /// Whether a participant could communicate now: on UDP, an interface that is up and running carries
 /// bound_address(cfg).  Fast DDS 2.9 filters out a whitelisted interface that is not ("All whitelist
 /// interfaces were filtered out"), and such a participant never sends or receives, even once the

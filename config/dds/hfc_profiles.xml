@@ -21,6 +21,7 @@
                                        monitor sees every step; off the critical path
                         hfc_status     agent/plant status: last value per instance, TRANSIENT_LOCAL; AUTOMATIC
                                        liveliness, for the WLP traffic that keeps every participant's lease fresh
+                        hfc_lockstep_batch  dds.batched_lockstep's state and command batches: as lockstep
                         hfc_lockstep_reliable, hfc_error_reliable: the RELIABLE variants, for bench/ only
                         hfc_observe_record  hfc_topic's BEST_EFFORT reader of the record topics (reader only)
   maxInitialPeersRange is raised in code to 2N + 8 for a swarm of N UAVs.
@@ -124,6 +125,37 @@
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+    </data_reader>
+
+    <!-- dds.batched_lockstep: the state and command batches.  As hfc_lockstep, one instance; a batch's size
+         grows with the swarm (about 110 bytes per UAV), so samples are reallocated as needed. -->
+    <data_writer profile_name="hfc_lockstep_batch">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="hfc_lockstep_batch">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>256</max_samples><max_instances>1</max_instances><max_samples_per_instance>256</max_samples_per_instance>
+          <allocated_samples>16</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
     <data_writer profile_name="hfc_lockstep_reliable">
