@@ -27,7 +27,7 @@ LAYERS = [
     ("common", r"^common/[^/]+$"),
     ("plant_core", r"^plant/(airframe|disturbance|swarm_plant|command_arbiter)\.(hpp|cpp)$"),
     ("plant_adapter", r"^plant/(plant_lockstep|plant_node|main)\.(hpp|cpp)$"),
-    ("agents_adapter", r"^agents/(agent_lockstep|agent_messages|agent_node|main)\.(hpp|cpp)$"),
+    ("agents_adapter", r"^agents/(agent_lockstep|agent_messages|agent_node|lockstep_batch_link|main)\.(hpp|cpp)$"),
     ("agents_core", r"^agents/[^/]+$"),
     ("monitor_adapter", r"^monitor/(monitor_node|main)\.(hpp|cpp)$"),
     ("monitor_core", r"^monitor/[^/]+$"),
