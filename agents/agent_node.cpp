@@ -44,6 +44,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs, public LockstepBatchLink
       : s(scenario),
         opt(options),
         logger_(std::move(logger)),
+        batched(dds::batched_lockstep(scenario.dds)),  // before any participant: it refuses security
         own(options.shared ? std::nullopt
                            : std::make_optional<dds::Participant>(scenario.dds, scenario.size(),
                                                                   "agent-" + std::to_string(options.uav_id))),
@@ -52,7 +53,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs, public LockstepBatchLink
         edge_flags(neighbours.size()),
         diag_batch(RecordBatch::steps_for(sizeof(msg::AgentDiagnostics)), kDiagnosticsMaxAge) {
     using namespace hfc::msg;
-    if (dds::batched_lockstep(scenario.dds)) {
+    if (batched) {
       link = opt.batch_link ? opt.batch_link : &own_link.emplace(participant, logger_);
     } else {
       state_reader = participant.reader<UavStatePubSubType>(dds::state_topic(opt.uav_id), dds::kLockstepProfile);
@@ -283,7 +284,8 @@ struct AgentNode::Impl : public AgentLockstep::Outputs, public LockstepBatchLink
           if (!ready_logged) {
             ready_logged = true;
             app::Heartbeat::instance().phase(app::Heartbeat::Phase::kRunning);
-            logger_->info("ready: {} in-neighbour(s), transport {}", neighbours.size(), participant.profile());
+            logger_->info("ready: {} in-neighbour(s), transport {}{}", neighbours.size(), participant.profile(),
+                          link ? ", state and command batches" : "");
           }
           if (machine->steps() != heartbeat_steps) {
             heartbeat_steps = machine->steps();
@@ -314,6 +316,7 @@ struct AgentNode::Impl : public AgentLockstep::Outputs, public LockstepBatchLink
   const Scenario& s;
   Options opt;
   std::shared_ptr<spdlog::logger> logger_;
+  bool batched;                         // dds.batched_lockstep
   std::optional<dds::Participant> own;  // a participant of its own, unless shared
   dds::Participant& participant;
   std::vector<InNeighbour> neighbours;

@@ -275,7 +275,7 @@ struct PlantNode::Impl : public PlantLockstep::Outputs {
         if (machine->phase() == PlantPhase::kRunning && !running_logged) {
           running_logged = true;
           app::Heartbeat::instance().phase(app::Heartbeat::Phase::kRunning);
-          logger_->info("transport {}", participant.profile());
+          logger_->info("transport {}{}", participant.profile(), batched ? ", state and command batches" : "");
         }
         if (machine->steps() > 0) app::Heartbeat::instance().progress(machine->steps() - 1);
       }

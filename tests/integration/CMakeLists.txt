@@ -43,6 +43,14 @@ if(HFC_BUILD_DDS)
   hfc_swarm_test(containers_udp 123 900 equality udp config/paper_bidirectional.yaml 4)
   # Issue 12: 100 generated UAVs in 4 agent processes of 25 (SHM, the monitor recording), 20 s, equal to hfc_sim.
   hfc_swarm_test(scale_100 127 900 scale)
+  # dds.batched_lockstep (one state sample per step, one command sample per agent process and round): the
+  # 100 UAVs in containers of 25, every fault kind in containers of 3, UDP with one process per UAV (each
+  # agent a link of its own), and an agent killed and restarted; each equal to hfc_sim or rejoined.
+  hfc_swarm_test(batched_scale_100 145 900 scale 100 25 batched)
+  hfc_swarm_test(batched_faults_shm 146 900 equality shm config/faults/mixed.yaml 3 batched)
+  hfc_swarm_test(batched_udp 147 900 equality udp config/paper_bidirectional.yaml 1 batched)
+  hfc_swarm_test(batched_kill_restart 148 600 kill_restart batched)
+  set_tests_properties(dds_batched_kill_restart PROPERTIES ENVIRONMENT HFC_KILL_RESTART_DURATION=40)
   hfc_swarm_test(hostile 115 300 hostile)
   hfc_swarm_test(monitor_pause 117 300 monitor_pause)
   hfc_swarm_test(plant_pause 118 900 plant_pause)

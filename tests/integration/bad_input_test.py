@@ -180,6 +180,18 @@ def launch_forwards_exactly(tmp):
 def security(tmp):
     expect_refused(["hfc_sim", "--config", PAPER, "--set", "dds.security=" + tmp, "--print-config"],
                    "dds.security): needs dds.transport udp", "hfc_sim dds.security over shm")
+    # Batched lockstep streams carry several UAVs on one topic, which per-UAV grants cannot allow.
+    expect_refused(["hfc_sim", "--config", PAPER, "--set", "dds.transport=udp", "--set", "dds.security=" + tmp,
+                    "--set", "dds.batched_lockstep=true", "--print-config"],
+                   "dds.batched_lockstep): cannot be used with DDS Security", "hfc_sim dds.batched_lockstep with security")
+    for prog in built([["hfc_plant"], ["hfc_agent", "--uav", "4"]]):
+        p = subprocess.run([os.path.join(BIN, prog[0])] + prog[1:] + ["--config", PAPER, "--transport", "udp", "--set",
+                           "dds.batched_lockstep=true", "--domain", "133"], capture_output=True, text=True, timeout=60,
+                           env=dict(os.environ, HFC_DDS_SECURITY=tmp))
+        out = p.stdout + p.stderr
+        no_abort(p.returncode, out, prog[0])
+        check(p.returncode != 0 and "dds.batched_lockstep cannot be used with DDS Security" in out and
+              "HFC_DDS_SECURITY" in out, "%s batched with HFC_DDS_SECURITY: exit %s\n%s" % (prog[0], p.returncode, out[-800:]))
     for prog in built([["hfc_plant"], ["hfc_agent", "--uav", "4"], ["hfc_monitor", "--out", os.path.join(tmp, "m")]]):
         p = subprocess.run([os.path.join(BIN, prog[0])] + prog[1:] + ["--config", PAPER, "--transport", "udp", "--set",
                            "dds.security=" + os.path.join(tmp, "nowhere"), "--domain", "133"],

@@ -54,11 +54,22 @@ def launch(procs, bin_dir, tmp, domain, args, name="launch"):
     return procs.start(name, [os.path.join(bin_dir, "hfc_launch"), "--domain", str(domain)] + args, tmp)
 
 
-def equality(bin_dir, domain, transport, config=PAPER, agents_per_process="1"):
+def batched_overlay(tmp, config):
+    """`config` with dds.batched_lockstep (one state sample per step, one command sample per agent process)."""
+    path = os.path.join(tmp, "batched.yaml")
+    with open(path, "w") as f:
+        f.write("extends: %s\ndds: {batched_lockstep: true}\n" % os.path.abspath(config))
+    return path
+
+
+def equality(bin_dir, domain, transport, config=PAPER, agents_per_process="1", layout="per-uav"):
     config = os.path.join(harness.SOURCE, config)
     duration = os.environ.get("HFC_EQUALITY_DURATION", "20")
     per = int(agents_per_process)
+    check(layout in ("per-uav", "batched"), "layout %s: per-uav or batched" % layout)
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
+        if layout == "batched":
+            config = batched_overlay(tmp, config)
         sim = subprocess.run([os.path.join(bin_dir, "hfc_sim"), "--config", config, "--duration", duration, "--out",
                               os.path.join(tmp, "sim"), "--quiet"], capture_output=True, text=True)
         check(sim.returncode == 0, "hfc_sim failed: " + sim.stderr)
@@ -83,20 +94,26 @@ def equality(bin_dir, domain, transport, config=PAPER, agents_per_process="1"):
         check(summary["faults"] == sim_faults, "fault counts differ:\n dds %s\n sim %s" % (summary["faults"], sim_faults))
         injected = sum(v for link in ("edges", "command", "state") for c in sim_faults[link].values()
                        for k, v in c.items() if k.startswith("dropped_"))
-        print("%s, %d agent process(es) [%s]: %d rows equal to hfc_sim, max relative difference %.3g; %d injected "
-              "drops counted alike" % (transport, len(started), " ".join(name for name, _ in started), rows, worst,
-                                       injected))
+        # Each node says which layout it flies: a node on the other one would never have matched, so this
+        # shows that the layout asked for is the one flown.
+        batches = len(re.findall(r"transport hfc_(?:shm|udp), state and command batches", log))
+        check(batches == (n + 1 if layout == "batched" else 0),
+              "%d of the plant and %d agents say they fly state and command batches (layout %s)" % (batches, n, layout))
+        print("%s%s, %d agent process(es) [%s]: %d rows equal to hfc_sim, max relative difference %.3g; %d injected "
+              "drops counted alike" % (transport, ", batched" if layout == "batched" else "", len(started),
+                                       " ".join(name for name, _ in started), rows, worst, injected))
 
 
-def scale(bin_dir, domain, n="100", per="25"):
+def scale(bin_dir, domain, n="100", per="25", layout="per-uav"):
     """Issue 12: a generated N-UAV scenario (hfc_scenario, bidirectional-ring circle) over SHM with agent
-    containers of `per` (hfc_launch --agents-per-process), 20 s with the monitor: equal to hfc_sim."""
+    containers of `per` (hfc_launch --agents-per-process), 20 s with the monitor: equal to hfc_sim.  `layout`
+    batched: with dds.batched_lockstep."""
     with tempfile.TemporaryDirectory() as gen:
         config = os.path.join(gen, "n%s.yaml" % n)
         g = subprocess.run([os.path.join(bin_dir, "hfc_scenario"), "-n", n, "--graph", "bidirectional-ring", "--base",
                             PAPER, "--out", config], capture_output=True, text=True)
         check(g.returncode == 0, "hfc_scenario failed: " + g.stderr)
-        equality(bin_dir, domain, "shm", config, per)
+        equality(bin_dir, domain, "shm", config, per, layout)
 
 
 def paper120(bin_dir, domain):
@@ -283,7 +300,7 @@ def realtime(bin_dir, domain):
             RT_FACTOR, wall, held, 3000 * 6, m.group(3)))
 
 
-def kill_restart(bin_dir, domain):
+def kill_restart(bin_dir, domain, layout="per-uav"):
     """SIGKILL agent 3 at t = 20 s, start it again at t = 25 s: the others fly on, it rejoins, and the
     formation re-converges by the end.  From a restart the formation takes about as long to settle as from
     t = 0 (about 55 s), and a fast swarm flies on while the new process starts (it rejoined at t = 28-30 s on
@@ -291,11 +308,14 @@ def kill_restart(bin_dir, domain):
     neighbours but nothing of the plant rebuilds its participant after 4 s, not 20.  Over SHM the restarted
     process used to take the killed one's port, which the plant still had mapped, and never heard a state,
     however often it rebuilt (docs/dds.md; common/shm_ports.hpp now gives it a fresh port).  HFC_KILL_RESTART_DURATION (at least 30 s) flies a shorter run
-    that checks everything but the final bound, which needs the 120 s: the sanitizer tier flies 40 s."""
+    that checks everything but the final bound, which needs the 120 s: the sanitizer tier flies 40 s.  `layout`
+    batched: the same with dds.batched_lockstep (the killed agent's process has a batch link of its own)."""
     duration = int(os.environ.get("HFC_KILL_RESTART_DURATION", "120"))
     check(duration >= 30, "HFC_KILL_RESTART_DURATION must be at least 30 s (the rejoin comes at t = 26-30 s)")
+    check(layout in ("per-uav", "batched"), "layout %s: per-uav or batched" % layout)
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
-        cfg = overlay(tmp, "dds: {step_timeout: 2.0, rebuild_after: 4.0}\n")
+        cfg = overlay(tmp, "dds: {step_timeout: 2.0, rebuild_after: 4.0%s}\n" % (
+            ", batched_lockstep: true" if layout == "batched" else ""))
         out = os.path.join(tmp, "dds")
         log = os.path.join(tmp, "launch.log")
         launch(procs, bin_dir, tmp, domain, ["--config", cfg, "--only", "plant,monitor,1,2,4,5,6", "--duration",

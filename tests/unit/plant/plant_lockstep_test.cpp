@@ -141,6 +141,39 @@ TEST_F(PlantLockstepTest, NotReadyNamesAgentsNotReadyUnmatchedReadersAndTheMonit
   EXPECT_TRUE(out.logged("UAV 2 (agent not ready); UAV 4 (state reader not matched); command writers matched 5/6; monitor;"));
 }
 
+TEST_F(PlantLockstepTest, BatchedMatchingWaitsForAReaderAndAWriterPerAgentParticipant) {
+  // Given dds.batched_lockstep with the 6 agents in 2 participants (UAVs 1-3 in who(1), 4-6 in who(2)),
+  // When the state batch has 1 reader and the command batch 2 writers, Then the run does not start and
+  // the plant names every UAV's state reader; When both have 2, Then it starts.
+  m.emplace(s, PlantLockstep::Params{}, out, now);
+  for (int i = 1; i <= 6; ++i) m->on_agent_status(i, who(i <= 3 ? 1 : 2), AgentPhase::kReady, 1000 + i, now);
+  PlantMatching mt;
+  mt.batched = true;
+  mt.state_batch_readers = 1;
+  mt.command_batch_writers = 2;
+  m->on_matching(mt);
+  advance(now + 1.0);
+  EXPECT_TRUE(out.states.empty());
+  mt.state_batch_readers = 2;
+  m->on_matching(mt);
+  m->poll(now);
+  EXPECT_EQ(out.states_of_step(0).size(), 6u);
+}
+
+TEST_F(PlantLockstepTest, BatchedMatchingCountsOnlyUavsWhoseAgentIsKnown) {
+  // Given batches matched by 2 readers and 2 writers, When UAV 6's agent has sent no status, Then UAV 6 is
+  // named, as without batches: "no agent" (its links cannot be matched to a participant not heard of).
+  m.emplace(s, PlantLockstep::Params{}, out, now);
+  for (int i = 1; i <= 5; ++i) m->on_agent_status(i, who(i <= 3 ? 1 : 2), AgentPhase::kReady, 1000 + i, now);
+  PlantMatching mt;
+  mt.batched = true;
+  mt.state_batch_readers = 2;
+  mt.command_batch_writers = 1;  // one of the two participants' command writers is not matched yet
+  m->on_matching(mt);
+  advance(now + s.dds.ready_timeout + 0.1);
+  EXPECT_TRUE(out.logged("UAV 6 (no agent); command writers matched 0/6;")) << out.logs.back();
+}
+
 TEST_F(PlantLockstepTest, AStepPublishesEveryStateCollectsEveryCommandAndIntegrates) {
   running();
   ASSERT_EQ(out.states_of_step(0).size(), 6u);
