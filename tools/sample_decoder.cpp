@@ -179,4 +179,20 @@ std::optional<std::int64_t> step_of(const msg::PlantTelemetryBatch& s) {
 std::optional<std::int64_t> step_of(const msg::AgentStatus&) { return std::nullopt; }
 std::optional<std::int64_t> step_of(const msg::PlantStatus&) { return std::nullopt; }
 
+Record decode(const msg::UavStateBatch& s) {
+  return {{"states", records(s.states(), [](const msg::UavState& x) { return decode(x); }), ""}};
+}
+
+Record decode(const msg::MotorCommandBatch& s) {
+  return {{"commands", records(s.commands(), [](const msg::MotorCommand& x) { return decode(x); }), ""}};
+}
+
+std::optional<std::int64_t> step_of(const msg::UavStateBatch& s) {
+  std::optional<std::int64_t> newest;
+  for (const msg::UavState& x : s.states())
+    if (!newest || x.step() > *newest) newest = x.step();
+  return newest;
+}
+std::optional<std::int64_t> step_of(const msg::MotorCommandBatch&) { return std::nullopt; }
+
 }  // namespace hfc::tools

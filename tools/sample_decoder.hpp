@@ -17,6 +17,8 @@ Record decode(const msg::AgentDiagnosticsBatch& s);
 Record decode(const msg::PlantTelemetryBatch& s);
 Record decode(const msg::AgentStatus& s);
 Record decode(const msg::PlantStatus& s);
+Record decode(const msg::UavStateBatch& s);
+Record decode(const msg::MotorCommandBatch& s);
 
 /// The control step a sample belongs to (the newest, for a telemetry batch); none for the topics with
 /// several writers (diagnostics, agent status), whose samples do not step in one sequence, and for the
@@ -28,5 +30,9 @@ std::optional<std::int64_t> step_of(const msg::AgentDiagnosticsBatch& s);
 std::optional<std::int64_t> step_of(const msg::PlantTelemetryBatch& s);
 std::optional<std::int64_t> step_of(const msg::AgentStatus& s);
 std::optional<std::int64_t> step_of(const msg::PlantStatus& s);
+/// The newest step of a state batch (one writer, the plant); none for command batches (one writer per
+/// agent process).
+std::optional<std::int64_t> step_of(const msg::UavStateBatch& s);
+std::optional<std::int64_t> step_of(const msg::MotorCommandBatch& s);
 
 }  // namespace hfc::tools

@@ -27,6 +27,8 @@ const std::vector<PerUav>& per_uav() {
 
 std::vector<TopicInfo> shared_topics() {
   return {
+      {dds::kStateBatchTopic, TopicKind::kStateBatch, "hfc::msg::UavStateBatch", dds::kLockstepBatchProfile, 0},
+      {dds::kCommandBatchTopic, TopicKind::kCommandBatch, "hfc::msg::MotorCommandBatch", dds::kLockstepBatchProfile, 0},
       {dds::kTelemetryTopic, TopicKind::kTelemetry, "hfc::msg::PlantTelemetryBatch", kObserveRecordProfile, 0},
       {dds::kPlantStatusTopic, TopicKind::kPlantStatus, "hfc::msg::PlantStatus", dds::kStatusProfile, 0},
   };

@@ -22,6 +22,8 @@ enum class TopicKind {
   kTelemetry,      ///< hfc/plant/telemetry       PlantTelemetryBatch
   kAgentStatus,    ///< hfc/agent/status/uav<i>   AgentStatus
   kPlantStatus,    ///< hfc/plant/status          PlantStatus
+  kStateBatch,     ///< hfc/state/batch           UavStateBatch      (dds.batched_lockstep)
+  kCommandBatch,   ///< hfc/command/batch         MotorCommandBatch  (dds.batched_lockstep)
 };
 
 struct TopicInfo {

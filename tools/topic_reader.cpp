@@ -91,6 +91,12 @@ TopicReader::TopicReader(const Scenario& scenario, const TopicInfo& topic, bool 
     case TopicKind::kPlantStatus:
       make<msg::PlantStatusPubSubType, msg::PlantStatus>(p, topic, decode, on_sample, listener_, reader_);
       break;
+    case TopicKind::kStateBatch:
+      make<msg::UavStateBatchPubSubType, msg::UavStateBatch>(p, topic, decode, on_sample, listener_, reader_);
+      break;
+    case TopicKind::kCommandBatch:
+      make<msg::MotorCommandBatchPubSubType, msg::MotorCommandBatch>(p, topic, decode, on_sample, listener_, reader_);
+      break;
   }
 }
 

@@ -92,5 +92,25 @@ TEST(SampleDecoder, DecodesEveryOtherType) {
   EXPECT_NE(as.find("state_link={injected_iid=0"), std::string::npos) << as;
 }
 
+TEST(SampleDecoder, DecodesBatchesEntryByEntryAsTheirOwnTypes) {
+  msg::UavStateBatch s;
+  s.states().resize(2);
+  s.states()[0].uav_id(3);
+  s.states()[0].step(41);
+  s.states()[1].uav_id(4);
+  s.states()[1].step(40);  // a repair of an older step in the same batch
+  const std::string st = to_text(decode(s));
+  EXPECT_EQ(st.rfind("states=[{uav_id=3 step=41 t=0 s x=[0, 0, 0 m; 0, 0, 0 rad]", 0), 0u) << st;
+  EXPECT_NE(st.find("{uav_id=4 step=40"), std::string::npos) << st;
+  EXPECT_EQ(step_of(s), 41);  // the newest
+  EXPECT_FALSE(step_of(msg::UavStateBatch{}));
+  msg::MotorCommandBatch c;
+  c.commands().resize(1);
+  c.commands()[0].uav_id(7);
+  c.commands()[0].motor_forces({5.1, 5.2, 5.3, 5.4});
+  EXPECT_EQ(to_text(decode(c)), "commands=[{uav_id=7 step=0 motor_forces=[5.1, 5.2, 5.3, 5.4 N]}]");
+  EXPECT_FALSE(step_of(c));  // a writer per agent process: no single sequence
+}
+
 }  // namespace
 }  // namespace hfc::tools

@@ -11,11 +11,12 @@
 namespace hfc::tools {
 namespace {
 
-TEST(TopicCatalog, ListsFivePerUavTopicsPerUavAndTheTwoSharedOnes) {
-  // Given a swarm of 6 UAVs, when its topics are listed, then there are 5 x 6 + 2 of them: the plant's
-  // telemetry and status are the only topics with one writer for every UAV.
+TEST(TopicCatalog, ListsFivePerUavTopicsPerUavAndTheFourSharedOnes) {
+  // Given a swarm of 6 UAVs, when its topics are listed, then there are 5 x 6 + 4 of them: the plant's
+  // telemetry and status, and dds.batched_lockstep's state and command batches, are the topics shared
+  // by every UAV.
   const auto topics = known_topics(6);
-  ASSERT_EQ(topics.size(), 32u);
+  ASSERT_EQ(topics.size(), 34u);
   EXPECT_EQ(topics.front().name, "hfc/state/uav1");
   EXPECT_EQ(topics.back().name, "hfc/plant/status");
 }
@@ -36,6 +37,8 @@ TEST(TopicCatalog, MapsEachTopicToItsTypeAndTheProfileItIsReadWith) {
       {"hfc/plant/telemetry", TopicKind::kTelemetry, "hfc::msg::PlantTelemetryBatch", kObserveRecordProfile, 0},
       {"hfc/agent/status/uav5", TopicKind::kAgentStatus, "hfc::msg::AgentStatus", dds::kStatusProfile, 5},
       {"hfc/plant/status", TopicKind::kPlantStatus, "hfc::msg::PlantStatus", dds::kStatusProfile, 0},
+      {"hfc/state/batch", TopicKind::kStateBatch, "hfc::msg::UavStateBatch", dds::kLockstepBatchProfile, 0},
+      {"hfc/command/batch", TopicKind::kCommandBatch, "hfc::msg::MotorCommandBatch", dds::kLockstepBatchProfile, 0},
   };
   for (const auto& c : cases) {
     const auto t = find_topic(c.name, 6);
