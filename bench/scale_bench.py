@@ -2,7 +2,8 @@
 """Scale benchmark (issue 12): prints figures, asserts nothing.
 
 usage: bench/scale_bench.py [--uavs 6,12,25,50,100] [--containers 1,5,25,all] [--duration S] [--t-step S]
-                            [--transport shm|udp] [--layouts per-uav,batched] [--bin build/bin] [--domain D]
+                            [--transport shm|udp] [--layouts per-uav,batched] [--set KEY=VALUE ...] [--bin build/bin]
+                            [--domain D]
 
 For each N it generates the bidirectional-ring circle (hfc_scenario -n N --graph bidirectional-ring, 3 m
 apart, at the paper's 0.24 m/s), flies it in-process (hfc_sim) and over DDS with the monitor recording every
@@ -47,14 +48,15 @@ def sim(bin_dir, config, duration, t_step, out):
     return {"steps_per_s": s["steps_flown"] / s["wall_time_s"], "wall_s": wall}
 
 
-def dds(bin_dir, config, duration, t_step, transport, domain, k, sim_csv, timeout, batched=False):
+def dds(bin_dir, config, duration, t_step, transport, domain, k, sim_csv, timeout, batched=False, sets=()):
     with tempfile.TemporaryDirectory() as tmp, harness.Procs() as procs:
         stats, out = os.path.join(tmp, "stats.json"), os.path.join(tmp, "run")
         procs.start("launch", [os.path.join(bin_dir, "hfc_launch"), "--config", config, "--domain", str(domain),
                                "--transport", transport, "--duration", str(duration), "--set",
                                "simulation.t_step=%g" % t_step, "--stats", stats, "--out", out, "--quiet",
                                "--agents-per-process", str(k)] +
-                    (["--set", "dds.batched_lockstep=true"] if batched else []), tmp)
+                    (["--set", "dds.batched_lockstep=true"] if batched else []) +
+                    sum([["--set", kv] for kv in sets], []), tmp)
         try:
             codes = procs.wait_all(timeout)
         except harness.Fail as e:
@@ -79,6 +81,8 @@ def main():
                     "1 ms and 2 ms, not at 5 ms: tests/integration/scenario_gen_test.py)")
     ap.add_argument("--transport", default="shm", choices=["shm", "udp"])
     ap.add_argument("--layouts", default="per-uav", help="comma-separated: per-uav, batched")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario key for every DDS run (hfc_launch --set), e.g. dds.ready_timeout=120")
     ap.add_argument("--bin", default=os.path.join(SOURCE, "build", "bin"))
     ap.add_argument("--domain", type=int, default=173)
     ap.add_argument("--timeout", type=float, default=600.0, help="per DDS run [s]")
@@ -107,7 +111,7 @@ def main():
                 if layout == "batched":
                     name += ", batched"
                 r = dds(a.bin, config, a.duration, a.t_step, a.transport, a.domain, k,
-                        os.path.join(tmp, "sim%d" % n, "timeseries.csv"), a.timeout, layout == "batched")
+                        os.path.join(tmp, "sim%d" % n, "timeseries.csv"), a.timeout, layout == "batched", a.set)
                 if "error" in r:
                     print("%5d %-31s failed: %s: %s" % (n, name, r["error"], r["detail"].strip().splitlines()[-1]
                                                          if r["detail"].strip() else ""), flush=True)
