@@ -605,7 +605,8 @@ def monitor_pause(bin_dir, domain):
                 after = "the plant ended %.1f s after the monitor was resumed%s" % (
                     (at - (lt.tm_hour * 3600 + lt.tm_min * 60 + lt.tm_sec + resumed % 1)) % 86400,
                     " (raise HFC_MONITOR_PAUSE_DURATION)" if codes.get("launch") == 0 else "")
-            check(False, "exit codes %s; %s:\n%s" % (codes, after, harness.tail(mon.hfc_log)))
+            check(False, "exit codes %s; %s:\n%s\n--- launch.log ---\n%s" % (codes, after, harness.tail(mon.hfc_log),
+                                                                      harness.tail(os.path.join(tmp, "launch.log"), 60)))
         s = json.load(open(os.path.join(out, "summary.json")))
         gaps = s["dds"]["gaps"]
         check(s["missing_steps"] > 0 and gaps, "no gap recorded: missing_steps %s, gaps %s" % (s["missing_steps"], gaps))
